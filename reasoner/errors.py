@@ -1,0 +1,55 @@
+"""The exceptions of hypograph.
+
+Every error a user can cause is a :class:`HypographError`; its message names what is wrong and
+where, so the CLI can print it as one line and exit non-zero.
+"""
+
+from __future__ import annotations
+
+
+class HypographError(Exception):
+    """Base class of every error a user can act on."""
+
+
+class InputError(HypographError):
+    """A file, scenario or argument that cannot be used as given."""
+
+
+class ValidationError(InputError):
+    """An RDF file that parses but breaks the SHACL shapes or the ontology.
+
+    Attributes:
+        violations: one human-readable line per violation (node, property, message).
+    """
+
+    def __init__(self, message: str, violations: list[str] | None = None) -> None:
+        super().__init__(message)
+        self.violations = list(violations or [])
+
+
+class ScenarioError(InputError):
+    """A scenario TOML file with an unknown key, prior, truss name or an impossible value."""
+
+
+class QueryError(HypographError):
+    """A SPARQL query that does not parse or cannot be evaluated."""
+
+
+class StoreError(HypographError):
+    """A store that cannot be opened, or an endpoint that does not answer."""
+
+
+class MeasurementError(InputError):
+    """A measurement with a non-finite value or a position outside its frame's plausible extent."""
+
+
+class RuleError(HypographError):
+    """A rule file that does not ground or solve, or facts that reference undefined atoms."""
+
+
+class HypothesisBoundError(HypographError):
+    """Association produced more hypotheses than the configured bound."""
+
+
+class SkillError(HypographError):
+    """A skill that failed while executing (not an unreachable viewpoint: that is an event)."""

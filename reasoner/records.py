@@ -1,0 +1,150 @@
+"""Plain value types exchanged with the world model (no behaviour beyond small conveniences)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from pyoxigraph import NamedNode
+
+XYZ = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class ModelTruss:
+    """A truss of the plant model: its rank (1 = lowest) and height range on the stem (m)."""
+
+    iri: NamedNode
+    name: str
+    rank: int
+    z_min: float
+    z_max: float
+    radial_min: float | None = None
+    radial_max: float | None = None
+
+
+@dataclass(frozen=True)
+class Spacing:
+    """The vertical distance range (m) from truss ``lower`` to the next truss ``upper``."""
+
+    lower: NamedNode
+    upper: NamedNode
+    z_min: float
+    z_max: float
+
+
+@dataclass(frozen=True)
+class LeafDeck:
+    """The leaf-removal level of a plant (height range, m above the stem base)."""
+
+    iri: NamedNode
+    z_min: float
+    z_max: float
+
+
+@dataclass(frozen=True)
+class SkillDescription:
+    """A skill as described in the world model: what it can measure, which executor runs it."""
+
+    iri: NamedNode
+    label: str
+    capability: str
+    executor: str
+
+
+@dataclass(frozen=True)
+class ViewpointRecord:
+    """A camera viewpoint a skill asked for (robot frame), and whether the arm reached it."""
+
+    position: XYZ
+    look_at: XYZ
+    reached: bool
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class DetectionRecord:
+    """A truss detection to be written: centroid in the robot frame, spread, tomato count."""
+
+    position: XYZ
+    spread: float
+    tomatoes: int
+
+
+@dataclass
+class ExecutionRecord:
+    """Everything one skill execution produced, ready to be written as one measurement graph.
+
+    ``looked`` is the height range (plant frame, m above the stem base) a targeted look was aimed
+    at; ``found_empty`` says it completed and saw nothing there (negative evidence).
+    """
+
+    skill: NamedNode
+    viewpoints: list[ViewpointRecord] = field(default_factory=list)
+    detections: list[DetectionRecord] = field(default_factory=list)
+    events: list[str] = field(default_factory=list)
+    hypothesis: NamedNode | None = None
+    target: NamedNode | None = None
+    looked: tuple[float, float] | None = None
+    found_empty: bool = False
+    parameters: dict[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Detection:
+    """A truss detection as read back: IRI, execution, position in the robot frame."""
+
+    iri: NamedNode
+    execution: NamedNode
+    sequence: int
+    position: XYZ
+    spread: float
+    tomatoes: int
+
+
+@dataclass(frozen=True)
+class ExecutionInfo:
+    """A skill execution as read back, for reports."""
+
+    iri: NamedNode
+    sequence: int
+    skill: NamedNode
+    events: tuple[str, ...]
+    viewpoints: int
+    reached: int
+    hypothesis: NamedNode | None
+    target: NamedNode | None
+
+
+@dataclass(frozen=True)
+class LookedRegion:
+    """A region a targeted look covered; ``empty`` marks negative evidence."""
+
+    iri: NamedNode
+    execution: NamedNode
+    z_min: float
+    z_max: float
+    empty: bool
+
+
+@dataclass(frozen=True)
+class HypothesisRecord:
+    """One matching to be written as a hypothesis graph.
+
+    ``predictions`` are the height ranges (plant frame, m) of the model trusses the matching
+    leaves unmatched, given its matched neighbours.
+    """
+
+    associations: dict[NamedNode, NamedNode]
+    outliers: tuple[NamedNode, ...] = ()
+    predictions: dict[NamedNode, tuple[float, float]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class HypothesisInfo:
+    """A hypothesis as read back from the index graph, with its derived state."""
+
+    iri: NamedNode
+    family: NamedNode
+    family_sequence: int
+    sequence: int
+    state: str

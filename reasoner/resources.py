@@ -1,0 +1,70 @@
+"""Where the data files (ontology, plant models, rules, queries, scenarios) live.
+
+Data is found relative to the code, never relative to the current directory. In a source checkout
+(or an editable install) ``ontology/`` and ``rules/`` sit beside the packages; in a wheel they are
+installed under ``reasoner/_data/``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from reasoner.errors import InputError
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def _data_root(name: str) -> Path:
+    for candidate in (_PACKAGE / "_data" / name, _PACKAGE.parent / name):
+        if candidate.is_dir():
+            return candidate
+    raise FileNotFoundError(f"hypograph data folder {name!r} is missing from the installation")
+
+
+def ontology_dir() -> Path:
+    """The folder of the ontology Turtle files."""
+    return _data_root("ontology")
+
+
+def rules_dir() -> Path:
+    """The folder of the clingo rule files."""
+    return _data_root("rules")
+
+
+def rule_file(name: str) -> Path:
+    """The path of rule file ``name`` (with or without ``.lp``)."""
+    path = rules_dir() / (name if name.endswith(".lp") else f"{name}.lp")
+    if not path.is_file():
+        raise InputError(f"no rule file {path.name!r} in {rules_dir()}")
+    return path
+
+
+def queries_dir() -> Path:
+    """The folder of the SPARQL queries run by :mod:`reasoner.world_model`."""
+    return _PACKAGE / "queries"
+
+
+def scenarios_dir() -> Path:
+    """The folder of the shipped scenario TOML files."""
+    return _PACKAGE.parent / "sim" / "scenarios"
+
+
+def plant_models() -> dict[str, Path]:
+    """The shipped plant models, by name (file stem)."""
+    return {p.stem: p for p in sorted((ontology_dir() / "plants").glob("*.ttl"))}
+
+
+def plant_model_path(name_or_path: str | Path) -> Path:
+    """Resolve a prior name (``three_truss``) or a path to a plant-model Turtle file.
+
+    Raises:
+        InputError: if neither a shipped model nor an existing file has that name.
+    """
+    path = Path(name_or_path)
+    if path.suffix == ".ttl" and path.is_file():
+        return path
+    models = plant_models()
+    if str(name_or_path) in models:
+        return models[str(name_or_path)]
+    known = ", ".join(models) or "none"
+    raise InputError(f"unknown plant model {str(name_or_path)!r} (shipped models: {known})")
