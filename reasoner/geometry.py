@@ -35,7 +35,7 @@ class Connection:
 
     @property
     def mean(self) -> Vector:
-        return (np.asarray(self.low) + np.asarray(self.high)) / 2.0
+        return np.asarray((np.asarray(self.low) + np.asarray(self.high)) / 2.0, dtype=float)
 
 
 @dataclass(frozen=True)

@@ -139,7 +139,9 @@ class LocalStore:
         named_graphs: Sequence[ox.NamedNode] | None,
     ) -> ox.QuerySolutions | ox.QueryBoolean | ox.QueryTriples:
         subs = {ox.Variable(k): v for k, v in (substitutions or {}).items()}
-        named = list(named_graphs) if named_graphs is not None else None
+        named: list[ox.NamedNode | ox.BlankNode] | None = (
+            list(named_graphs) if named_graphs is not None else None
+        )
         if default_graph is not None and named is None:
             named = []
         try:
@@ -151,6 +153,11 @@ class LocalStore:
             )
         except SyntaxError as error:
             raise QueryError(f"SPARQL syntax error: {error}") from None
+        except RuntimeError as error:
+            message = str(error)
+            if "SELECT projection" in message:
+                message += " (inputs must be listed in the SELECT clause to be bound)"
+            raise QueryError(f"query failed: {message}") from None
         except (ValueError, OSError) as error:
             raise QueryError(f"query failed: {error}") from None
 

@@ -60,6 +60,15 @@ def _short(term: rdflib.term.Node, graph: rdflib.Graph) -> str:
     return str(term.n3())
 
 
+def _path_text(results: rdflib.Graph, path: rdflib.term.Node | None, data: rdflib.Graph) -> str:
+    if isinstance(path, rdflib.URIRef):
+        return _short(path, data)
+    inverse = results.value(path, SH.inversePath) if path is not None else None
+    if isinstance(inverse, rdflib.URIRef):
+        return "^" + _short(inverse, data)
+    return "(complex path)"
+
+
 def _rdflib_graph(quads: list[ox.Quad]) -> rdflib.Graph:
     data = ox.serialize([q.triple for q in quads], format=ox.RdfFormat.N_TRIPLES)
     graph = rdflib.Graph()
@@ -97,7 +106,7 @@ def shacl_violations(quads: list[ox.Quad], base_iri: str | None = None) -> list[
         message = results.value(result, SH.resultMessage)
         value = results.value(result, SH.value)
         where = _short(focus, data) if focus is not None else "?"
-        prop = _short(path, data) if isinstance(path, rdflib.URIRef) else "(path)"
+        prop = _path_text(results, path, data)
         text = str(message) if message is not None else "violates a shape"
         extra = f" (value {_short(value, data)})" if value is not None else ""
         lines.append(f"node {where}, property {prop}: {text}{extra}")

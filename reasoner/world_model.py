@@ -200,19 +200,29 @@ class WorldModel:
             InputError: unknown model, Turtle syntax error (file and line).
             ValidationError: SHACL violations (each with node, property and message).
         """
+        name, quads = self.plant_quads(model, plant)
+        if quads:
+            self.backend.insert(quads)
+        return name
+
+    def plant_quads(self, model: str | Path, plant: str | None = None) -> tuple[str, list[Quad]]:
+        """Validate a plant model and return its name and quads (none if already loaded)."""
         path = plant_model_path(model)
         name = plant or path.stem
         if not name or any(c in name for c in "/#<> \"{}|\\^`"):
             raise InputError(f"plant name {name!r} is not usable in an IRI")
         graph = prior_graph(name)
         if self.has_graph(graph):
-            return name
+            return name, []
         quads = require_valid_plant(path, plant_base(name))
-        self.backend.insert([Quad(q.subject, q.predicate, q.object, graph) for q in quads])
-        return name
+        return name, [Quad(q.subject, q.predicate, q.object, graph) for q in quads]
 
-    def load_dataset(self, path: Path) -> int:
-        """Load a TriG or N-Quads file (e.g. a dump) atomically; return the number of quads."""
+    def insert(self, quads: Sequence[Quad]) -> None:
+        """Write quads in one transaction (used to load several files all or nothing)."""
+        self.backend.insert(quads)
+
+    def dataset_quads(self, path: Path) -> list[Quad]:
+        """Parse a TriG or N-Quads file (e.g. a dump) into quads, or raise naming the file."""
         formats = {".trig": ox.RdfFormat.TRIG, ".nq": ox.RdfFormat.N_QUADS}
         if path.suffix not in formats:
             raise InputError(f"{path}: expected a .ttl plant model, .trig or .nq file")
@@ -222,8 +232,7 @@ class WorldModel:
             raise InputError(f"{path}: syntax error: {error}") from None
         except OSError as error:
             raise InputError(f"{path}: cannot read: {error}") from None
-        self.backend.insert(quads)
-        return len(quads)
+        return quads
 
     def plants(self) -> list[str]:
         """The names of the plants whose prior knowledge is loaded."""
@@ -248,7 +257,7 @@ class WorldModel:
         graph = localisation_graph(plant)
         node = NamedNode(plant_base(plant) + "poseInRobotFrame")
         qx, qy, qz, qw = yaw_quaternion(yaw)
-        triples = [
+        triples: list[tuple[NamedNode, NamedNode | Literal]] = [
             (RDF_TYPE, HG.GeometricConnection), (HG.source, ROBOT_FRAME), (HG.target, frame),
             (HG.expressedIn, ROBOT_FRAME), (HG.x, Literal(values[0])), (HG.y, Literal(values[1])),
             (HG.z, Literal(values[2])), (HG.qx, Literal(qx)), (HG.qy, Literal(qy)),

@@ -1,0 +1,49 @@
+% prediction.lp - where each truss that a hypothesis leaves missing must be.
+%
+% Deterministic: one answer set. Run it once for all hypotheses of an association, with their
+% associations as facts (assoc/3 is the assign/2 of association.lp, named by hypothesis):
+%
+%   clingo prediction.lp FACTS.lp
+%
+% All lengths are integers in millimetres; identifiers may be constants or strings (IRIs).
+%
+% Input
+%   truss(T, Rank)            model truss T; Rank 1 is the lowest on the stem.
+%   abs_range(T, Lo, Hi)      height of T's centre above the stem base (a truss without one gets
+%                             no predicted range).
+%   spacing(T1, T2, Lo, Hi)   optional: T2 is the next truss above T1, z(T2) - z(T1) in [Lo, Hi].
+%   tolerance(Tol)            optional, default 0: measurement tolerance that widens every range.
+%   detection(D, Z, R)        optional: truss detection D, Z above the stem base.
+%   hypothesis(H, F)          hypothesis H of family F.
+%   assoc(H, D, T)            optional: under H, detection D is model truss T.
+%
+% Output
+%   missing(H, T)             H associates no detection with T.
+%   predicted(H, T, Lo, Hi)   under H, missing T's centre lies in [Lo, Hi] above the stem base:
+%       Lo = max(abs Lo, z(Dk) + gap Lo(Tk, T), z(Dm) - gap Hi(T, Tm)) - Tol
+%       Hi = min(abs Hi, z(Dk) + gap Hi(Tk, T), z(Dm) - gap Lo(T, Tm)) + Tol
+%     over the trusses Tk below and Tm above T that H associates with detections Dk, Dm.
+%     Lo > Hi marks a hypothesis the model cannot explain; association.lp never proposes one.
+
+#include "geometry.lp".
+
+#defined detection/3.
+#defined assoc/3.
+
+found(H, T) :- assoc(H, _, T).
+missing(H, T) :- hypothesis(H, _), truss(T, _), not found(H, T).
+
+lowest(H, T, L) :- missing(H, T), abs_range(T, _, _), L = #max {
+    A, abs : abs_range(T, A, _) ;
+    Z + G, D : assoc(H, D, Tk), gap(Tk, T, G, _), detection(D, Z, _) ;
+    Z - G, D : assoc(H, D, Tm), gap(T, Tm, _, G), detection(D, Z, _) }.
+
+highest(H, T, U) :- missing(H, T), abs_range(T, _, _), U = #min {
+    A, abs : abs_range(T, _, A) ;
+    Z + G, D : assoc(H, D, Tk), gap(Tk, T, _, G), detection(D, Z, _) ;
+    Z - G, D : assoc(H, D, Tm), gap(T, Tm, G, _), detection(D, Z, _) }.
+
+predicted(H, T, L - Tol, U + Tol) :- lowest(H, T, L), highest(H, T, U), tol(Tol).
+
+#show missing/2.
+#show predicted/4.
