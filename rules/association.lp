@@ -15,7 +15,8 @@
 %                             no candidate detection).
 %   spacing(T1, T2, Lo, Hi)   optional: T2 is the next truss above T1, z(T2) - z(T1) in [Lo, Hi].
 %   radial_range(T, Lo, Hi)   optional: horizontal distance of T's centre from the stem axis.
-%   detection(D, Z, R)        truss detection D, Z above the stem base, R from the stem axis.
+%   detection(D, Z, R)        optional: truss detection D, Z above the stem base, R from the
+%                             stem axis (with none, the one matching leaves every truss missing).
 %   tolerance(Tol)            optional, default 0: measurement tolerance that widens every range.
 %   empty(E, Lo, Hi)          optional: a targeted look E saw no truss at heights [Lo, Hi].
 %
@@ -44,6 +45,7 @@
 #include "geometry.lp".
 
 #defined radial_range/3.
+#defined detection/3.
 #defined empty/3.
 
 % --- Candidates (no choice involved, so all of this is computed while grounding) -------------

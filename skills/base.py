@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Generic, Protocol, TypeVar, runtime_checkable
@@ -281,12 +283,14 @@ class Skill(ABC, Generic[ConfigT]):
         for view in plan:
             reached = False
             for position, look_at in view.candidates:
-                move = _call(rig.move_camera, position, look_at, what="move the camera")
+                with _rig_errors("move the camera"):
+                    move = rig.move_camera(position, look_at)
                 viewpoints.append(Viewpoint(position, look_at, move.reached, move.reason,
                                             move.position_error, move.orientation_error))
                 if not move.reached:
                     continue
-                image = _call(rig.capture, what="capture an image")
+                with _rig_errors("capture an image"):
+                    image = rig.capture()
                 self.perception.add_image(image)
                 if self.keep_images:
                     images.append(image)
@@ -346,9 +350,11 @@ def _band(camera_pose: npt.NDArray[np.float64], observes: tuple[float, float]
     return (z + distance * math.tan(pitch - half_fov), z + distance * math.tan(pitch + half_fov))
 
 
-def _call(function: object, *args: object, what: str) -> object:
+@contextmanager
+def _rig_errors(what: str) -> Iterator[None]:
+    # A rig error of our own hierarchy passes unchanged; anything else becomes a SkillError.
     try:
-        return function(*args)  # type: ignore[operator]
+        yield
     except HypographError:
         raise
     except Exception as error:
