@@ -47,9 +47,5 @@ class RuleError(HypographError):
     """A rule file that does not ground or solve, or facts that reference undefined atoms."""
 
 
-class HypothesisBoundError(HypographError):
-    """Association produced more hypotheses than the configured bound."""
-
-
 class SkillError(HypographError):
     """A skill that failed while executing (not an unreachable viewpoint: that is an event)."""

@@ -68,6 +68,7 @@ class DetectionRecord:
     position: XYZ
     spread: float
     tomatoes: int
+    reobserves: NamedNode | None = None
 
 
 @dataclass

@@ -292,6 +292,12 @@ class WorldModel:
         return [Spacing(_node(r, "lower"), _node(r, "upper"), _req_float(r, "zMin"),
                         _req_float(r, "zMax")) for r in rows]
 
+    def required_trusses(self, plant: str) -> list[NamedNode]:
+        """The trusses the task must localise: those that can hang below the leaf-removal level."""
+        rows = self.select("select_required_trusses", {"plant": plant_iri(plant)},
+                           default_graph=[prior_graph(plant)])
+        return [_node(r, "truss") for r in rows]
+
     def leaf_deck(self, plant: str) -> LeafDeck:
         """The leaf-removal level of ``plant``."""
         rows = self.select("select_leaf_deck", {"plant": plant_iri(plant)},
@@ -452,12 +458,21 @@ class WorldModel:
                 Quad(result, HG.z, Literal(float(d.position[2])), g),
                 Quad(result, HG.spread, Literal(float(d.spread)), g),
             ]
+            if d.reobserves is not None:
+                q.append(Quad(det, HG.reobserves, d.reobserves, g))
         self.backend.insert(q)
         return execution, detections
 
-    def detections(self, task: NamedNode) -> list[Detection]:
-        """The truss detections of ``task``, in the order they were made."""
+    def detections(self, task: NamedNode, *, reobservations: bool = False) -> list[Detection]:
+        """The truss detections of ``task``, in the order they were made.
+
+        Args:
+            reobservations: also return detections that re-observe an earlier one.
+        """
         rows = self.select("select_detections", {"task": task})
+        if reobservations:
+            rows += self.select("select_reobservations", {"task": task})
+            rows.sort(key=lambda r: int(r["sequence"].value))  # type: ignore[union-attr]
         return [
             Detection(
                 iri=_node(r, "detection"), execution=_node(r, "execution"),

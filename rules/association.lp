@@ -6,17 +6,17 @@
 %
 %   clingo association.lp FACTS.lp --opt-mode=optN 0
 %
-% and keep only the answers found after the optimum is proven (in Python: optimality_proven).
+% and keep only the answers found once the optimum is proven (in Python: optimality_proven).
 % Nothing but assign/2 is chosen, so the answer sets need no projection.
 %
 % Input
 %   truss(T, Rank)            model truss T; Rank 1 is the lowest on the stem.
 %   abs_range(T, Lo, Hi)      height of T's centre above the stem base (a truss without one has
-%                             no candidate detection).
+%                             no candidate detection and no predicted range).
 %   spacing(T1, T2, Lo, Hi)   optional: T2 is the next truss above T1, z(T2) - z(T1) in [Lo, Hi].
 %   radial_range(T, Lo, Hi)   optional: horizontal distance of T's centre from the stem axis.
-%   detection(D, Z, R)        optional: truss detection D, Z above the stem base, R from the
-%                             stem axis (with none, the one matching leaves every truss missing).
+%   detection(D, Z, R)        optional: truss detection D, Z above the stem base, R from the stem
+%                             axis (with none, the one matching leaves every truss missing).
 %   tolerance(Tol)            optional, default 0: measurement tolerance that widens every range.
 %   empty(E, Lo, Hi)          optional: a targeted look E saw no truss at heights [Lo, Hi].
 %
@@ -28,19 +28,20 @@
 % Semantics
 %   - D is a candidate for T if Z is in abs_range(T) +- Tol and, if T has one, R is in
 %     radial_range(T) +- Tol.
-%   - If D1 is Ti and D2 is Tj, Ti below Tj, then z(D2) - z(D1) lies in gap(Ti, Tj) +- Tol; ranks
-%     without a chain of spacings between them only keep their order (z(D2) - z(D1) >= -Tol).
+%   - If D1 is Ti and D2 is Tj, Ti below Tj, then z(D2) - z(D1) lies in gap(Ti, Tj) +- Tol (the
+%     sums of the spacings from Ti to Tj); ranks without a chain of spacings between them only
+%     keep their order (z(D2) - z(D1) >= -Tol).
 %   - The predicted range of a missing truss T under a matching is the one prediction.lp computes:
-%     [max(abs Lo, z(Dk) + gap Lo(Tk, T), z(Dm) - gap Hi(T, Tm)) - Tol,
-%      min(abs Hi, z(Dk) + gap Hi(Tk, T), z(Dm) - gap Lo(T, Tm)) + Tol]
+%       [max(abs Lo, z(Dk) + gap Lo(Tk, T), z(Dm) - gap Hi(T, Tm)) - Tol,
+%        min(abs Hi, z(Dk) + gap Hi(Tk, T), z(Dm) - gap Lo(T, Tm)) + Tol]
 %     over the matched trusses Tk below and Tm above T. A matching is forbidden if that range is
-%     empty or lies inside an empty(E, ELo, EHi) region.
-%   - #minimize the number of outliers.
+%     empty (Lo > Hi) or lies inside an empty(E, ELo, EHi) region (ELo <= Lo, Hi <= EHi).
+%   - Minimise the number of outliers.
 %
-% Why the predicted range is not an output here: an exact min/max over every matched neighbour,
-% grounded for every possible matching, costs hundreds of thousands of ground rules for 20 trusses.
-% Instead the two forbidding conditions are grounded as comparisons against single bounds (linear),
-% and prediction.lp computes the ranges of the chosen hypotheses, where the matching is a fact.
+% Why the predicted range is no output here: an exact max/min over every matched neighbour,
+% grounded for every possible matching, costs hundreds of thousands of ground rules at 20
+% trusses. The two forbidding conditions need only comparisons with single bounds, which ground
+% linearly; prediction.lp then computes the ranges of the hypotheses, whose matching is a fact.
 
 #include "geometry.lp".
 
@@ -48,42 +49,33 @@
 #defined detection/3.
 #defined empty/3.
 
-% --- Candidates (no choice involved, so all of this is computed while grounding) -------------
+% --- Candidates (no choice involved: all of this is computed while grounding) ---------------
+
+% Heights at which a detection can be T: T's window, narrowed so that every other truss T2 keeps
+% room in its own window. (Outside it T2 could neither be matched, as the relation to the
+% detection would fail, nor be missing, as its predicted range would be empty.) With the relations
+% below in force, this is the only way a predicted range can be empty, so no other test is needed.
+span(T, Lo, Hi) :- window(T, _, _),
+    Lo = #max { W : window(T, W, _) ; W - U, T2 : reach(T, T2, _, U), window(T2, W, _) },
+    Hi = #min { W : window(T, _, W) ; W - L, T2 : reach(T, T2, L, _), window(T2, _, W) }.
 
 off_axis(D, T) :- detection(D, _, R), radial_range(T, Lo, _), tol(Tol), R < Lo - Tol.
 off_axis(D, T) :- detection(D, _, R), radial_range(T, _, Hi), tol(Tol), R > Hi + Tol.
 
-fits(D, T) :-
-    detection(D, Z, _), truss(T, _), abs_range(T, Lo, Hi), tol(Tol),
-    Lo - Tol <= Z, Z <= Hi + Tol, not off_axis(D, T).
+cand(D, T) :- detection(D, Z, _), span(T, Lo, Hi), Lo <= Z, Z <= Hi, not off_axis(D, T).
 
-% D as T would leave truss T2 no room inside T2's absolute range: then T2 can neither be matched
-% (the relation to D would fail) nor be missing (its predicted range would be empty).
-cramped(D, T) :-
-    fits(D, T), detection(D, Z, _), gap(T, T2, GLo, GHi), abs_range(T2, ALo, AHi), tol(Tol),
-    Z + GLo - Tol > AHi + Tol.
-cramped(D, T) :-
-    fits(D, T), detection(D, Z, _), gap(T, T2, GLo, GHi), abs_range(T2, ALo, AHi), tol(Tol),
-    Z + GHi + Tol < ALo - Tol.
-cramped(D, T) :-
-    fits(D, T), detection(D, Z, _), gap(T2, T, GLo, GHi), abs_range(T2, ALo, AHi), tol(Tol),
-    Z - GHi - Tol > AHi + Tol.
-cramped(D, T) :-
-    fits(D, T), detection(D, Z, _), gap(T2, T, GLo, GHi), abs_range(T2, ALo, AHi), tol(Tol),
-    Z - GLo + Tol < ALo - Tol.
-
-cand(D, T) :- fits(D, T), not cramped(D, T).
-
-% Pairs of candidates that cannot both hold: their height difference breaks the relation.
+% D1 as T1 and D2 as T2 (T1 below T2) cannot hold together: their heights break the relation,
+% or, for trusses without a chain of spacings between them, their order.
 conflict(D1, T1, D2, T2) :-
-    cand(D1, T1), cand(D2, T2), D1 != D2, gap(T1, T2, Lo, _),
-    detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < Lo - Tol.
+    cand(D1, T1), reach(T1, T2, Lo, _), linked(T1, T2), cand(D2, T2), D1 != D2,
+    detection(D1, Z1, _), detection(D2, Z2, _), Z2 - Z1 < Lo.
 conflict(D1, T1, D2, T2) :-
-    cand(D1, T1), cand(D2, T2), D1 != D2, gap(T1, T2, _, Hi),
-    detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 > Hi + Tol.
+    cand(D1, T1), reach(T1, T2, _, Hi), linked(T1, T2), cand(D2, T2), D1 != D2,
+    detection(D1, Z1, _), detection(D2, Z2, _), Z2 - Z1 > Hi.
+unlinked(T1, T2) :- truss(T1, R1), truss(T2, R2), R1 < R2, not linked(T1, T2).
 conflict(D1, T1, D2, T2) :-
-    cand(D1, T1), cand(D2, T2), D1 != D2, truss(T1, R1), truss(T2, R2), R1 < R2,
-    not linked(T1, T2), detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < -Tol.
+    unlinked(T1, T2), cand(D1, T1), cand(D2, T2), D1 != D2,
+    detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < -Tol.
 
 % --- The matching --------------------------------------------------------------------------
 
@@ -97,26 +89,18 @@ outlier(D) :- detection(D, _, _), not matched(D).
 missing(T) :- truss(T, _), not found(T).
 
 % --- Negative evidence -----------------------------------------------------------------------
-% The predicted range [Lo, Hi] of missing T lies inside [ELo, EHi] iff some lower bound of T
-% reaches ELo (Lo >= ELo) and some upper bound of T stays below EHi (Hi <= EHi).
+% The predicted range of missing T is its window cut by the range each matched detection implies
+% for T (reach/4). It lies inside [ELo, EHi] iff some lower bound reaches ELo and some upper
+% bound stays within EHi.
 
-lo_inside(T, E) :- empty(E, ELo, _), abs_range(T, A, _), tol(Tol), A - Tol >= ELo.
+lo_inside(T, E) :- empty(E, ELo, _), window(T, W, _), W >= ELo.
 lo_inside(T, E) :-
-    empty(E, ELo, _), assign(D, Tk), gap(Tk, T, G, _), detection(D, Z, _), tol(Tol),
-    Z + G - Tol >= ELo.
-lo_inside(T, E) :-
-    empty(E, ELo, _), assign(D, Tm), gap(T, Tm, _, G), detection(D, Z, _), tol(Tol),
-    Z - G - Tol >= ELo.
-
-hi_inside(T, E) :- empty(E, _, EHi), abs_range(T, _, A), tol(Tol), A + Tol <= EHi.
+    empty(E, ELo, _), assign(D, Tk), reach(Tk, T, L, _), detection(D, Z, _), Z + L >= ELo.
+hi_inside(T, E) :- empty(E, _, EHi), window(T, _, W), W <= EHi.
 hi_inside(T, E) :-
-    empty(E, _, EHi), assign(D, Tk), gap(Tk, T, _, G), detection(D, Z, _), tol(Tol),
-    Z + G + Tol <= EHi.
-hi_inside(T, E) :-
-    empty(E, _, EHi), assign(D, Tm), gap(T, Tm, G, _), detection(D, Z, _), tol(Tol),
-    Z - G + Tol <= EHi.
+    empty(E, _, EHi), assign(D, Tk), reach(Tk, T, _, U), detection(D, Z, _), Z + U <= EHi.
 
-:- missing(T), abs_range(T, _, _), lo_inside(T, E), hi_inside(T, E).
+:- missing(T), window(T, _, _), lo_inside(T, E), hi_inside(T, E).
 
 #minimize { 1, D : outlier(D) }.
 

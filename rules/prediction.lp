@@ -33,17 +33,10 @@
 found(H, T) :- assoc(H, _, T).
 missing(H, T) :- hypothesis(H, _), truss(T, _), not found(H, T).
 
-lowest(H, T, L) :- missing(H, T), abs_range(T, _, _), L = #max {
-    A, abs : abs_range(T, A, _) ;
-    Z + G, D : assoc(H, D, Tk), gap(Tk, T, G, _), detection(D, Z, _) ;
-    Z - G, D : assoc(H, D, Tm), gap(T, Tm, _, G), detection(D, Z, _) }.
-
-highest(H, T, U) :- missing(H, T), abs_range(T, _, _), U = #min {
-    A, abs : abs_range(T, _, A) ;
-    Z + G, D : assoc(H, D, Tk), gap(Tk, T, _, G), detection(D, Z, _) ;
-    Z - G, D : assoc(H, D, Tm), gap(T, Tm, G, _), detection(D, Z, _) }.
-
-predicted(H, T, L - Tol, U + Tol) :- lowest(H, T, L), highest(H, T, U), tol(Tol).
+% T's window cut by the range each associated detection implies for T (geometry.lp: reach/4).
+predicted(H, T, Lo, Hi) :- missing(H, T), window(T, _, _),
+    Lo = #max { W : window(T, W, _) ; Z + L, D : assoc(H, D, Tk), reach(Tk, T, L, _), detection(D, Z, _) },
+    Hi = #min { W : window(T, _, W) ; Z + U, D : assoc(H, D, Tk), reach(Tk, T, _, U), detection(D, Z, _) }.
 
 #show missing/2.
 #show predicted/4.

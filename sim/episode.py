@@ -77,6 +77,7 @@ class Episode:
         prior: the plant model it is run against.
         stem_position: (x, y) of the stem base, robot base frame (the stem base is at z = 0).
         stem_height: height of the stem (m).
+        stem_radius: radius of the stem (m).
         trusses: every truss, model trusses first in file order.
         leaves: every leaf.
     """
@@ -89,6 +90,7 @@ class Episode:
     stem_height: float
     trusses: tuple[TrussInstance, ...]
     leaves: tuple[LeafInstance, ...]
+    stem_radius: float = 0.012
 
     def ground_truth(self) -> list[tuple[str | None, Vec3]]:
         """``(model truss name or None, centre)`` of every truss, for scoring."""
@@ -133,17 +135,17 @@ def truss_tomatoes(
     """A truss of ``count`` tomatoes whose centroid is exactly ``center``.
 
     The tomatoes hang along a rachis that leaves the stem in direction ``outward`` (rad about z)
-    and slopes down, alternating left and right of it like a real truss; overlaps are pushed
-    apart. The shape is what makes clustering hard: two trusses whose ends come close can merge.
+    and slopes steeply down, alternating left and right of it like a real truss; overlaps are
+    pushed apart. The shape is what makes clustering hard: two trusses whose ends come close can merge.
     """
     radii = rng.uniform(radius[0], radius[1], size=count)
-    slope = rng.uniform(0.45, 0.9)
+    slope = rng.uniform(1.0, 2.2)
     axis = np.array([math.cos(outward), math.sin(outward), -slope])
     axis /= np.linalg.norm(axis)
     side = np.cross(axis, [0.0, 0.0, 1.0])
     side /= np.linalg.norm(side)
     up = np.cross(side, axis)
-    along = (np.arange(count) - (count - 1) / 2.0) * float(np.mean(radii)) * 1.1
+    along = (np.arange(count) - (count - 1) / 2.0) * float(np.mean(radii)) * 0.75
     lateral = np.where(np.arange(count) % 2 == 0, 1.0, -1.0) * radii * rng.uniform(0.6, 1.0, count)
     lift = rng.normal(0.0, 0.25, count) * radii
     points = along[:, None] * axis + lateral[:, None] * side + lift[:, None] * up

@@ -27,14 +27,15 @@ def rpy_matrix(roll: float, pitch: float, yaw: float) -> FloatArray:
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
     ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
     rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
-    return rz @ ry @ rx
+    return np.asarray(rz @ ry @ rx, dtype=np.float64)
 
 
 def axis_angle_matrix(axis: FloatArray, angle: float) -> FloatArray:
     """Rotation matrix of ``angle`` radians about the unit vector ``axis`` (Rodrigues)."""
     x, y, z = axis
     k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+    return np.asarray(np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k),
+                      dtype=np.float64)
 
 
 def rotation_vector(rotation: FloatArray) -> FloatArray:

@@ -1,0 +1,167 @@
+"""Semantic association: all truss detections of a task, matched as a set to the model trusses.
+
+Facts come from world-model queries (model trusses, spacings, detections expressed in the plant
+frame, negative evidence); ``rules/association.lp`` enumerates every optimal matching and
+``rules/prediction.lp`` says where each matching expects the trusses it leaves missing. Each
+matching is written as one hypothesis graph of a new family (PROV links to the detections it was
+derived from and to the family it revises).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, field
+
+import clingo
+from pyoxigraph import NamedNode
+
+from reasoner.records import HypothesisRecord
+from reasoner.resources import rule_file
+from reasoner.rule_engine import atoms, fact, solve
+from reasoner.world_model import WorldModel
+
+_log = logging.getLogger("hypograph")
+
+
+def mm(metres: float) -> int:
+    """Metres as integer millimetres, the unit of the rules."""
+    return round(metres * 1000.0)
+
+
+@dataclass
+class AssociationOutcome:
+    """What one association produced.
+
+    Attributes:
+        family: the new family, or None when no consistent matching exists.
+        hypotheses: the hypothesis IRIs of the family, in order.
+        records: the matchings written, in the same order.
+        bound_reached: the enumeration stopped at ``max_hypotheses``.
+        seconds: wall time of facts, solving and writing.
+        rules: ground rules of the association program, when statistics were asked for.
+    """
+
+    family: NamedNode | None
+    hypotheses: list[NamedNode] = field(default_factory=list)
+    records: list[HypothesisRecord] = field(default_factory=list)
+    bound_reached: bool = False
+    seconds: float = 0.0
+    rules: int | None = None
+
+    @property
+    def consistent(self) -> bool:
+        return self.family is not None
+
+
+class Associator:
+    """Matches detections to the model trusses of one plant.
+
+    Args:
+        wm: the world model to read from and write to.
+        plant: the plant whose model the detections are matched to.
+        tolerance: measurement tolerance (m) that widens every range of the model.
+        max_hypotheses: at most this many hypotheses per family; a warning names the bound
+            when association stops there.
+    """
+
+    def __init__(
+        self, wm: WorldModel, plant: str, *, tolerance: float = 0.02, max_hypotheses: int = 32
+    ) -> None:
+        if max_hypotheses < 1:
+            raise ValueError("max_hypotheses must be at least 1")
+        self.wm = wm
+        self.plant = plant
+        self.tolerance = tolerance
+        self.max_hypotheses = max_hypotheses
+
+    def model_facts(self) -> list[clingo.Symbol]:
+        """truss/2, abs_range/3, radial_range/3, spacing/4 and tolerance/1 from the plant model."""
+        facts = [fact("tolerance", mm(self.tolerance))]
+        for t in self.wm.trusses(self.plant):
+            facts += [fact("truss", t.iri.value, t.rank),
+                      fact("abs_range", t.iri.value, mm(t.z_min), mm(t.z_max))]
+            if t.radial_max is not None:
+                facts.append(fact("radial_range", t.iri.value, mm(t.radial_min or 0.0),
+                                  mm(t.radial_max)))
+        facts += [fact("spacing", s.lower.value, s.upper.value, mm(s.z_min), mm(s.z_max))
+                  for s in self.wm.spacings(self.plant)]
+        return facts
+
+    def detection_facts(self, task: NamedNode) -> tuple[list[clingo.Symbol], list[NamedNode]]:
+        """detection/3 (height above the stem base, distance from the stem axis) per detection."""
+        facts, iris = [], []
+        for d in self.wm.detections(task):
+            x, y, z = self.wm.to_plant_frame(self.plant, d.position)
+            facts.append(fact("detection", d.iri.value, mm(z), mm(math.hypot(x, y))))
+            iris.append(d.iri)
+        return facts, iris
+
+    def evidence_facts(self, task: NamedNode) -> list[clingo.Symbol]:
+        """empty/3 for every region a targeted look saw empty."""
+        return [fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max))
+                for r in self.wm.looked_regions(task) if r.empty]
+
+    def associate(
+        self,
+        task: NamedNode,
+        *,
+        revises: NamedNode | None = None,
+        decision: NamedNode | None = None,
+        statistics: bool = False,
+    ) -> AssociationOutcome:
+        """Match every detection of ``task`` and write the optimal matchings as a new family."""
+        start = time.perf_counter()
+        model = self.model_facts()
+        detections, iris = self.detection_facts(task)
+        evidence = self.evidence_facts(task)
+        result = solve([rule_file("association")], [*model, *detections, *evidence],
+                       optimal_only=True, max_models=self.max_hypotheses + 1,
+                       statistics=statistics)
+        if not result.models:
+            return AssociationOutcome(None, seconds=time.perf_counter() - start,
+                                      rules=result.stats.rules)
+        bound = len(result.models) > self.max_hypotheses
+        if bound:
+            _log.warning("association stopped at the bound of %d hypotheses (max_hypotheses); "
+                         "the remaining optimal matchings were not written", self.max_hypotheses)
+        order = {iri.value: i for i, iri in enumerate(iris)}
+        matchings = []
+        for m in result.models[: self.max_hypotheses]:
+            assign = {str(d): str(t) for d, t in atoms(m, "assign", 2)}
+            outliers = sorted((str(d) for (d,) in atoms(m, "outlier", 1)), key=order.__getitem__)
+            matchings.append((assign, outliers))
+        matchings.sort(key=lambda am: sorted((order[d], t) for d, t in am[0].items()))
+        predictions = self._predictions(model, detections, [a for a, _ in matchings])
+        records = [
+            HypothesisRecord(
+                associations={NamedNode(d): NamedNode(t) for d, t in
+                              sorted(assign.items(), key=lambda kv: order[kv[0]])},
+                outliers=tuple(NamedNode(d) for d in outliers),
+                predictions={NamedNode(t): (lo / 1000.0, hi / 1000.0)
+                             for t, (lo, hi) in predictions[i].items()},
+            )
+            for i, (assign, outliers) in enumerate(matchings)
+        ]
+        family, hypotheses = self.wm.write_family(task, records, derived_from=iris,
+                                                  revises=revises, decision=decision)
+        return AssociationOutcome(family, hypotheses, records, bound,
+                                  time.perf_counter() - start, result.stats.rules)
+
+    @staticmethod
+    def _predictions(
+        model: list[clingo.Symbol],
+        detections: list[clingo.Symbol],
+        matchings: list[dict[str, str]],
+    ) -> list[dict[str, tuple[int, int]]]:
+        """Where each matching expects the trusses it leaves missing (mm), via prediction.lp."""
+        facts = [*model, *detections]
+        for i, assign in enumerate(matchings):
+            facts.append(fact("hypothesis", i, 0))
+            facts += [fact("assoc", i, d, t) for d, t in assign.items()]
+        result = solve([rule_file("prediction")], facts, max_models=1)
+        out: list[dict[str, tuple[int, int]]] = [{} for _ in matchings]
+        for h, t, lo, hi in atoms(result.models[0], "predicted", 4):
+            out[int(h)][str(t)] = (int(lo), int(hi))
+        return out

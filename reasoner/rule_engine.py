@@ -1,0 +1,299 @@
+"""Run the clingo rule files on facts built from Python values.
+
+Python never writes rule text: :func:`fact` turns values into clingo symbols, :func:`solve` hands
+them to the grounder through the clingo backend together with the rule files from ``rules/``,
+and :func:`atoms` turns the shown atoms of each answer set back into plain values. A rule that
+reads an atom nothing defines (clingo's "atom does not occur in any rule head") raises
+:class:`~reasoner.errors.RuleError`: that is how a misspelt predicate shows up.
+
+Example:
+    >>> from reasoner.resources import rule_file
+    >>> facts = [
+    ...     fact("required", "truss1"),
+    ...     fact("concluded", "h1"),
+    ...     fact("assoc", "h1", "d1", "truss1"),
+    ... ]
+    >>> result = solve([rule_file("task")], facts)
+    >>> atoms(result.models[0], "done_with", 1)
+    [('h1',)]
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import clingo
+
+from reasoner.errors import RuleError
+
+_log = logging.getLogger(__name__)
+
+Term = int | str | clingo.Symbol
+"""A fact argument: ``int`` becomes a clingo Number, ``str`` a String, a Symbol stays as is."""
+
+Value = int | str
+"""An atom argument read back: Number as ``int``, String or constant as ``str``."""
+
+# Messages that mean rules were read or grounded other than written; they fail the run.
+_FATAL = frozenset({clingo.MessageCode.AtomUndefined, clingo.MessageCode.OperationUndefined})
+
+
+@dataclass(frozen=True)
+class SolveStats:
+    """How long a :func:`solve` call took, and how big the ground program was.
+
+    Attributes:
+        ground_seconds: wall time to load the rule files and ground them with the facts.
+        solve_seconds: wall time to enumerate the answer sets.
+        rules: ground rules handed to the solver; ``None`` unless ``statistics=True``.
+    """
+
+    ground_seconds: float
+    solve_seconds: float
+    rules: int | None = None
+
+
+@dataclass(frozen=True)
+class SolveResult:
+    """The answer sets of one :func:`solve` call.
+
+    Attributes:
+        models: the shown atoms of each answer set, in the order clingo found them.
+        satisfiable: whether the program has an answer set at all.
+        exhausted: whether every answer set was enumerated (False when stopped by max_models).
+        stats: timing and size of the run.
+        messages: clingo warnings that did not stop the run, one line each.
+    """
+
+    models: list[frozenset[clingo.Symbol]]
+    satisfiable: bool
+    exhausted: bool
+    stats: SolveStats
+    messages: list[str] = field(default_factory=list)
+
+
+def term(value: Term) -> clingo.Symbol:
+    """The clingo symbol of one fact argument.
+
+    Raises:
+        TypeError: for anything but ``int``, ``str`` or a clingo Symbol (``bool`` included, so a
+            flag never turns into 0 or 1 by accident).
+
+    Example:
+        >>> term(360), term("https://example.org/d1"), term(clingo.Function("truss1"))
+        (Number(360), String('https://example.org/d1'), Function('truss1', [], True))
+    """
+    if isinstance(value, clingo.Symbol):
+        return value
+    if isinstance(value, bool):
+        raise TypeError(f"a fact argument cannot be a bool ({value!r})")
+    if isinstance(value, int):
+        return clingo.Number(value)
+    if isinstance(value, str):
+        return clingo.String(value)
+    raise TypeError(
+        f"a fact argument must be int, str or clingo.Symbol, not {type(value).__name__}"
+    )
+
+
+def fact(name: str, *args: Term) -> clingo.Symbol:
+    """The fact ``name(args...)`` as a clingo symbol.
+
+    Example:
+        >>> str(fact("detection", "https://x/d1", 360, 80))
+        'detection("https://x/d1",360,80)'
+    """
+    return clingo.Function(name, [term(arg) for arg in args])
+
+
+def value(symbol: clingo.Symbol) -> Value:
+    """One atom argument as a Python value: Number to ``int``, String or constant to ``str``.
+
+    Any other term (a tuple, a compound term, ``#inf``) comes back as its clingo text.
+
+    Example:
+        >>> value(clingo.Number(5)), value(clingo.String("https://x/d1")), value(clingo.Function("t1"))
+        (5, 'https://x/d1', 't1')
+    """
+    if symbol.type is clingo.SymbolType.Number:
+        return symbol.number
+    if symbol.type is clingo.SymbolType.String:
+        return symbol.string
+    if symbol.type is clingo.SymbolType.Function and symbol.name and not symbol.arguments:
+        return symbol.name if symbol.positive else str(symbol)
+    return str(symbol)
+
+
+def atoms(model: Iterable[clingo.Symbol], name: str, arity: int) -> list[tuple[Value, ...]]:
+    """The arguments of every atom ``name/arity`` in ``model``, as values, in clingo's order.
+
+    Example:
+        >>> model = frozenset({fact("assign", "d2", 2), fact("assign", "d1", 1), fact("done")})
+        >>> atoms(model, "assign", 2), atoms(model, "done", 0), atoms(model, "missing", 1)
+        ([('d1', 1), ('d2', 2)], [()], [])
+    """
+    return [
+        tuple(value(arg) for arg in symbol.arguments)
+        for symbol in sorted(model)
+        if symbol.match(name, arity)
+    ]
+
+
+def solve(
+    rule_files: Sequence[Path],
+    facts: Iterable[clingo.Symbol],
+    *,
+    optimal_only: bool = False,
+    max_models: int = 0,
+    project: bool = False,
+    statistics: bool = False,
+) -> SolveResult:
+    """Ground the rule files with the facts and enumerate the answer sets.
+
+    Args:
+        rule_files: the ``.lp`` files to load (see :func:`reasoner.resources.rule_file`).
+        facts: atoms to add as facts, e.g. from :func:`fact`.
+        optimal_only: enumerate all optimal answer sets (clingo ``--opt-mode=optN``) and keep only
+            those proven optimal; a program without ``#minimize`` keeps every answer set.
+        max_models: stop after this many (kept) answer sets; 0 for all.
+        project: enumerate answer sets that differ in their shown atoms only once (clingo
+            ``--project``, on ``#project`` directives if the rules have any).
+        statistics: also report the number of ground rules (costs about a millisecond).
+
+    Returns:
+        The shown atoms of each answer set, and how the run went.
+
+    Raises:
+        RuleError: if a rule file cannot be read or parsed (the message names file and line),
+            if a rule reads an atom that nothing defines or an operation is undefined (a
+            misspelt predicate, a missing input, a string where a number belongs), or if a
+            fact is not an atom.
+    """
+    arguments = ["--models=0"]
+    if optimal_only:
+        arguments.append("--opt-mode=optN")
+    if project:
+        arguments.append("--project=auto")
+    messages = _Messages()
+    start = time.perf_counter()
+    control = clingo.Control(arguments, logger=messages, message_limit=100)
+    # Facts go in before the rules are loaded: opened later, the backend makes clingo check the
+    # #show directives against an empty program and report them as undefined.
+    try:
+        with control.backend() as backend:
+            for symbol in facts:
+                backend.add_rule([backend.add_atom(symbol)])
+    except RuntimeError as error:
+        raise RuleError(f"a fact is not an atom: {error}") from None
+    for path in rule_files:
+        try:
+            control.load(str(path))
+        except RuntimeError as error:
+            raise RuleError(messages.describe(f"cannot load rule file {path}", error)) from None
+    try:
+        control.ground([("base", [])])
+    except RuntimeError as error:
+        raise RuleError(messages.describe("cannot ground the rules", error)) from None
+    if messages.fatal:
+        raise RuleError(
+            "; ".join(messages.fatal) + " (a misspelt predicate, or an input that was never given?)"
+        )
+    grounded = time.perf_counter()
+
+    models: list[frozenset[clingo.Symbol]] = []
+    stopped = False
+    with control.solve(yield_=True) as handle:
+        for model in handle:
+            if optimal_only and model.cost and not model.optimality_proven:
+                continue
+            models.append(frozenset(model.symbols(shown=True)))
+            if max_models and len(models) >= max_models:
+                stopped = True
+                break
+        outcome = handle.get()
+    solved = time.perf_counter()
+
+    rules: int | None = None
+    if statistics:
+        lp = control.statistics.get("problem", {}).get("lp", {})
+        rules = int(lp["rules"]) if "rules" in lp else None
+    return SolveResult(
+        models=models,
+        satisfiable=bool(models) or bool(outcome.satisfiable),
+        exhausted=not stopped and bool(outcome.exhausted),
+        stats=SolveStats(grounded - start, solved - grounded, rules),
+        messages=list(messages.other),
+    )
+
+
+def parse_facts(text: str) -> list[clingo.Symbol]:
+    """The atoms of a text of facts (``#include`` allowed), in clingo's order.
+
+    Meant for tests and debugging: a case's facts read like a facts file.
+
+    Raises:
+        RuleError: if the text does not parse or holds anything but facts.
+
+    Example:
+        >>> [str(s) for s in parse_facts('truss(t1, 1). detection("https://x/d1", 360, 80).')]
+        ['truss(t1,1)', 'detection("https://x/d1",360,80)']
+    """
+    return _facts_of(lambda control: control.add("base", [], text), "<facts>")
+
+
+def read_facts(path: Path) -> list[clingo.Symbol]:
+    """The atoms of a facts file such as ``rules/examples/*.lp``.
+
+    Raises:
+        RuleError: if the file cannot be read, does not parse or holds anything but facts.
+    """
+    return _facts_of(lambda control: control.load(str(path)), str(path))
+
+
+def write_facts(path: Path, facts: Iterable[clingo.Symbol]) -> None:
+    """Write facts as a ``.lp`` file, one per line, to run a rule file on them with ``clingo``."""
+    path.write_text("".join(f"{symbol}.\n" for symbol in facts), encoding="utf-8")
+
+
+class _Messages:
+    """A clingo logger that keeps the messages, fatal ones apart."""
+
+    def __init__(self) -> None:
+        self.fatal: list[str] = []
+        self.other: list[str] = []
+
+    def __call__(self, code: clingo.MessageCode, message: str) -> None:
+        line = " ".join(part.strip() for part in message.strip().splitlines())
+        if code in _FATAL:
+            self.fatal.append(line)
+        else:
+            self.other.append(line)
+            if code is not clingo.MessageCode.RuntimeError:
+                _log.warning("clingo: %s", line)
+
+    def describe(self, what: str, error: RuntimeError) -> str:
+        """One line for a failed clingo call: what failed and clingo's own messages."""
+        detail = "; ".join(self.other + self.fatal) or str(error)
+        return f"{what}: {detail}"
+
+
+def _facts_of(add: Callable[[clingo.Control], None], source: str) -> list[clingo.Symbol]:
+    messages = _Messages()
+    control = clingo.Control([], logger=messages)
+    try:
+        add(control)
+        control.ground([("base", [])])
+    except RuntimeError as error:
+        raise RuleError(messages.describe(f"cannot read facts from {source}", error)) from None
+    if messages.fatal:
+        raise RuleError(f"{source} holds more than facts: " + "; ".join(messages.fatal))
+    symbols: list[clingo.Symbol] = []
+    for atom in control.symbolic_atoms:
+        if not atom.is_fact:
+            raise RuleError(f"{source} holds more than facts: {atom.symbol} is not a fact")
+        symbols.append(atom.symbol)
+    return symbols

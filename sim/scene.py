@@ -1,0 +1,107 @@
+"""The mock-up plant and its surroundings as pybullet bodies.
+
+Only visual shapes are created: nothing collides or moves, the arm is posed kinematically. The
+body ids are kept so tests and scoring can ask which truss a pixel of a segmentation mask shows;
+the perception never sees them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import pybullet as p
+
+from sim.episode import Episode, LeafInstance
+
+STEM_COLOR = (0.36, 0.42, 0.18, 1.0)
+LEAF_COLOR = (0.16, 0.48, 0.12, 1.0)
+FLOOR_COLOR = (0.55, 0.55, 0.52, 1.0)
+WALL_COLOR = (0.78, 0.80, 0.82, 1.0)
+PEDESTAL_COLOR = (0.30, 0.30, 0.32, 1.0)
+
+
+@dataclass(frozen=True)
+class PlantBodies:
+    """pybullet body ids of one built plant.
+
+    Attributes:
+        stem: the stem pole.
+        trusses: per truss of the episode (same order), the ids of its tomatoes.
+        leaves: per leaf of the episode, its plate.
+    """
+
+    stem: int
+    trusses: tuple[tuple[int, ...], ...]
+    leaves: tuple[int, ...]
+
+    def all(self) -> list[int]:
+        """Every body id of the plant."""
+        return [self.stem, *(b for t in self.trusses for b in t), *self.leaves]
+
+    def truss_of(self, body: int) -> int | None:
+        """Index of the truss a tomato body belongs to, or None."""
+        for i, bodies in enumerate(self.trusses):
+            if body in bodies:
+                return i
+        return None
+
+
+def build_surroundings(client: int, pedestal_height: float) -> list[int]:
+    """Floor, a far wall behind the plant and the robot's pedestal; returns their ids."""
+    return [
+        _box(client, (0.5, 0.0, -0.005), (2.5, 2.5, 0.005), 0.0, FLOOR_COLOR),
+        _box(client, (2.6, 0.0, 1.0), (0.01, 2.5, 1.0), 0.0, WALL_COLOR),
+        _box(client, (0.0, 0.0, pedestal_height / 2), (0.15, 0.15, pedestal_height / 2), 0.0,
+             PEDESTAL_COLOR),
+    ]
+
+
+def build_plant(client: int, episode: Episode) -> PlantBodies:
+    """Create the stem, the trusses' tomatoes and the leaves of ``episode``."""
+    x, y = episode.stem_position
+    stem_shape = p.createVisualShape(p.GEOM_CYLINDER, radius=episode.stem_radius,
+                                     length=episode.stem_height, rgbaColor=STEM_COLOR,
+                                     physicsClientId=client)
+    stem = p.createMultiBody(baseMass=0, baseVisualShapeIndex=stem_shape,
+                             basePosition=[x, y, episode.stem_height / 2],
+                             physicsClientId=client)
+    trusses = []
+    for truss in episode.trusses:
+        ids = []
+        for tomato in truss.tomatoes:
+            shape = p.createVisualShape(p.GEOM_SPHERE, radius=tomato.radius,
+                                        rgbaColor=(*tomato.color, 1.0), physicsClientId=client)
+            ids.append(p.createMultiBody(baseMass=0, baseVisualShapeIndex=shape,
+                                         basePosition=list(tomato.center),
+                                         physicsClientId=client))
+        trusses.append(tuple(ids))
+    leaves = tuple(_leaf(client, leaf) for leaf in episode.leaves)
+    return PlantBodies(stem=stem, trusses=tuple(trusses), leaves=leaves)
+
+
+def remove_plant(client: int, bodies: PlantBodies) -> None:
+    """Remove a plant built by :func:`build_plant`."""
+    for body in bodies.all():
+        p.removeBody(body, physicsClientId=client)
+
+
+def _leaf(client: int, leaf: LeafInstance) -> int:
+    width, height = leaf.size
+    return _box(client, leaf.center, (0.0015, width / 2, height / 2), leaf.yaw, LEAF_COLOR)
+
+
+def _box(
+    client: int,
+    center: tuple[float, float, float],
+    half: tuple[float, float, float],
+    yaw: float,
+    color: tuple[float, float, float, float],
+) -> int:
+    shape = p.createVisualShape(p.GEOM_BOX, halfExtents=list(half), rgbaColor=color,
+                                physicsClientId=client)
+    body: int = p.createMultiBody(
+        baseMass=0, baseVisualShapeIndex=shape, basePosition=list(center),
+        baseOrientation=[0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)],
+        physicsClientId=client)
+    return body

@@ -1,0 +1,93 @@
+"""Skill B: look at one predicted truss position from around the stem.
+
+Under a hypothesis the world model predicts where a missing truss should be. A leaf in front of
+it hides it from the scan; from the side it shows. The camera visits an arc of viewpoints at the
+truss height on the robot's side of the stem, each aimed at the predicted centre. If a viewpoint
+is out of the arm's reach, the same azimuth is tried a little higher or lower before it is given
+up and reported.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from reasoner.errors import SkillError
+from skills.base import Event, PlannedView, Skill, TrussDetection, Vec3, check_finite
+
+
+@dataclass(frozen=True)
+class LookAroundConfig:
+    """Parameters of Skill B (names as in ``ontology/skills.ttl``).
+
+    Attributes:
+        stem_axis: (x, y) of the stem axis, robot base frame.
+        target: predicted truss centre, robot base frame.
+        z_low, z_high: robot-frame height range where the truss is predicted.
+        standoff: horizontal camera distance from the target (m).
+        azimuths: arc of viewpoints, radians about the stem from the direction towards the robot.
+        elevations: camera height offsets (m) from the target, tried in order per azimuth
+            until one is reachable.
+        tolerance: a truss detection within ``[z_low - tolerance, z_high + tolerance]`` and
+            ``radius`` of the stem axis counts as "found".
+        radius: horizontal distance (m) from the stem axis within which a detection is near it.
+        fov: (horizontal, vertical) field of view (rad) of the camera.
+        near_side: the reported ``covered_z`` is the band seen this much (m) in front of the
+            target, which is narrower than at the target: conservative negative evidence.
+    """
+
+    stem_axis: tuple[float, float]
+    target: Vec3
+    z_low: float
+    z_high: float
+    standoff: float = 0.40
+    azimuths: tuple[float, ...] = (math.radians(-50.0), math.radians(50.0))
+    elevations: tuple[float, ...] = (0.0, 0.1, 0.2, -0.1)
+    tolerance: float = 0.05
+    radius: float = 0.2
+    fov: tuple[float, float] = (math.radians(69.4), math.radians(55.0))
+    near_side: float = 0.10
+
+
+class LookAroundSkill(Skill[LookAroundConfig]):
+    """Skill B executor: an arc of viewpoints around a predicted truss."""
+
+    name = "B"
+
+    def plan(self, config: LookAroundConfig) -> list[PlannedView]:
+        """One planned view per azimuth, each with its height alternatives."""
+        check_finite("LookAroundConfig", *config.stem_axis, *config.target, config.z_low,
+                     config.z_high, config.standoff, *config.azimuths, *config.elevations)
+        if config.z_high < config.z_low:
+            raise SkillError(f"Skill B: z_high {config.z_high} is below z_low {config.z_low}")
+        if not config.azimuths or not config.elevations or config.standoff <= config.near_side:
+            raise SkillError("Skill B needs azimuths, elevations and a standoff beyond near_side")
+        sx, sy = config.stem_axis
+        tx, ty, tz = config.target
+        towards_robot = math.atan2(-sy, -sx)
+        views = []
+        for azimuth in config.azimuths:
+            angle = towards_robot + azimuth
+            x = tx + config.standoff * math.cos(angle)
+            y = ty + config.standoff * math.sin(angle)
+            candidates = tuple(((x, y, tz + dz), config.target) for dz in config.elevations)
+            views.append(PlannedView(candidates=candidates,
+                                     observes=(config.standoff - config.near_side,
+                                               config.fov[1] / 2)))
+        return views
+
+    def outcome_events(
+        self, detections: tuple[TrussDetection, ...], covered_z: tuple[float, float] | None
+    ) -> list[str]:
+        """``found`` if a detection lies in the predicted region, else ``nothing_seen``."""
+        if covered_z is None:
+            return []
+        return [Event.FOUND if any(self.in_region(d) for d in detections)
+                else Event.NOTHING_SEEN]
+
+    def in_region(self, detection: TrussDetection) -> bool:
+        """True if ``detection`` lies near the stem within the predicted height range."""
+        c = self.config
+        x, y, z = detection.position
+        near = math.hypot(x - c.stem_axis[0], y - c.stem_axis[1]) <= c.radius
+        return near and c.z_low - c.tolerance <= z <= c.z_high + c.tolerance

@@ -1,0 +1,230 @@
+"""Tomato detection in RGB-D images, and the truss perception pipeline of the skills.
+
+The detector sees only what a real camera gives: a colour image, a depth image, intrinsics and
+the camera pose. It segments red pixels, separates touching tomatoes (at depth discontinuities,
+and at distance-transform peaks when they are side by side), and back-projects each blob into the
+robot frame, pushing the visible surface point back by the sphere radius to get the centre.
+:class:`TrussPerception` then tracks tomatoes across viewpoints and clusters them into trusses
+(the approach of reference [14] of the paper). Its faults are the real ones: a mostly hidden
+tomato is missed, two trusses whose tomatoes come close merge, a stray red blob can become a
+truss.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+from scipy import ndimage
+
+from skills.base import RGBDImage, TrussDetection, Vec3
+from skills.clustering import cluster_trusses
+from skills.tracking import TomatoTracker
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class DetectorConfig:
+    """Thresholds of the tomato detector.
+
+    Attributes:
+        red_ratio: a tomato pixel's red exceeds green and blue by this factor.
+        min_red: and its red channel is at least this bright (0-255).
+        min_pixels: smallest blob kept, in pixels of a 320x240 image (scaled with image size).
+        depth_edge: depth jump (m) between neighbouring pixels that separates two objects.
+        radius_range: plausible tomato radius (m); blobs outside it are rejected.
+        depth_range: plausible distance (m) of a tomato from the camera.
+        typical_radius: tomato radius (m) used to decide when a blob holds several tomatoes.
+    """
+
+    red_ratio: float = 1.8
+    min_red: int = 70
+    min_pixels: int = 40
+    depth_edge: float = 0.012
+    radius_range: tuple[float, float] = (0.014, 0.05)
+    depth_range: tuple[float, float] = (0.12, 1.6)
+    typical_radius: float = 0.0275
+
+
+@dataclass(frozen=True)
+class TomatoObservation:
+    """One tomato seen in one image.
+
+    Attributes:
+        position: estimated sphere centre, robot base frame.
+        radius: estimated radius (m).
+        pixels: size of its blob in pixels.
+        depth: camera-frame depth (m) of its visible surface.
+    """
+
+    position: Vec3
+    radius: float
+    pixels: int
+    depth: float
+
+
+class TomatoDetector:
+    """Finds tomatoes in one RGB-D image.
+
+    Args:
+        config: the detector's thresholds.
+    """
+
+    def __init__(self, config: DetectorConfig | None = None) -> None:
+        self.config = config or DetectorConfig()
+
+    def red_mask(self, rgb: npt.NDArray[np.uint8]) -> BoolArray:
+        """Pixels whose colour is tomato red."""
+        c = self.config
+        r, g, b = (rgb[:, :, i].astype(np.float64) for i in range(3))
+        mask: BoolArray = (r >= c.min_red) & (r > c.red_ratio * g) & (r > c.red_ratio * b)
+        return mask
+
+    def detect(self, image: RGBDImage) -> list[TomatoObservation]:
+        """The tomatoes in ``image``, ordered by blob size (largest first)."""
+        c = self.config
+        k = image.intrinsics
+        depth = np.where(np.isfinite(image.depth) & (image.depth > c.depth_range[0])
+                         & (image.depth < c.depth_range[1]), image.depth, np.nan)
+        smooth = ndimage.median_filter(np.nan_to_num(depth, nan=0.0), size=3)
+        depth = np.where(np.isnan(depth) & (smooth > 0), smooth, depth)
+        mask = self.red_mask(image.rgb) & ~_depth_edges(depth, c.depth_edge)
+        labels, _ = ndimage.label(mask)
+        scale = (k.width * k.height) / (320 * 240)
+        min_pixels = max(4, round(c.min_pixels * scale))
+        focal = 0.5 * (k.fx + k.fy)
+        found: list[TomatoObservation] = []
+        for index, box in enumerate(ndimage.find_objects(labels), start=1):
+            if box is None:
+                continue
+            blob = labels[box] == index
+            if int(blob.sum()) < min_pixels:
+                continue
+            for part in _split(blob, depth[box], focal * c.typical_radius):
+                observation = self._observe(part, box, depth, image, min_pixels)
+                if observation is not None:
+                    found.append(observation)
+        return sorted(found, key=lambda o: -o.pixels)
+
+    def _observe(self, part: BoolArray, box: tuple[slice, slice], depth: FloatArray,
+                 image: RGBDImage, min_pixels: int) -> TomatoObservation | None:
+        c = self.config
+        k = image.intrinsics
+        pixels = int(part.sum())
+        values = depth[box][part]
+        values = values[np.isfinite(values)]
+        if pixels < min_pixels or values.size < max(3, pixels // 4):
+            return None
+        rows, cols = np.nonzero(part)
+        v = float(rows.mean()) + box[0].start
+        u = float(cols.mean()) + box[1].start
+        surface = float(np.percentile(values, 15))
+        inscribed = float(ndimage.distance_transform_edt(np.pad(part, 1)).max())
+        radius_px = max(inscribed, math.sqrt(pixels / math.pi) * 0.9)
+        radius = radius_px * surface / (0.5 * (k.fx + k.fy))
+        if not c.radius_range[0] <= radius <= c.radius_range[1]:
+            return None
+        ray = np.array([(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0])
+        point = ray * surface + radius * ray / np.linalg.norm(ray)
+        pose = image.camera_pose
+        centre = pose[:3, :3] @ point + pose[:3, 3]
+        return TomatoObservation((float(centre[0]), float(centre[1]), float(centre[2])),
+                                 radius, pixels, surface)
+
+
+@dataclass
+class TrussPerception:
+    """Detector, tracker and clusterer of one skill execution (implements Perception).
+
+    Attributes:
+        detector: finds tomatoes per image.
+        track_gate: tomato observations closer than this (m) are one tomato.
+        cluster_distance: single-linkage distance (m) that joins tomatoes into one truss.
+        min_tomatoes: fewest tomatoes that make a truss.
+    """
+
+    detector: TomatoDetector = field(default_factory=TomatoDetector)
+    track_gate: float = 0.03
+    cluster_distance: float = 0.085
+    min_tomatoes: int = 2
+    _tracker: TomatoTracker = field(init=False)
+
+    def __post_init__(self) -> None:
+        self._tracker = TomatoTracker(self.track_gate)
+
+    def reset(self) -> None:
+        """Forget all tracks (a new skill execution starts)."""
+        self._tracker = TomatoTracker(self.track_gate)
+
+    def add_image(self, image: RGBDImage) -> None:
+        """Detect the tomatoes in ``image`` and merge them into the tracks."""
+        self._tracker.update(self.detector.detect(image))
+
+    def tomatoes(self) -> list[Vec3]:
+        """Centres of the current tomato tracks."""
+        return [t.position for t in self._tracker.tracks()]
+
+    def trusses(self) -> list[TrussDetection]:
+        """The tracks clustered into truss detections."""
+        return cluster_trusses(self.tomatoes(), distance=self.cluster_distance,
+                               min_tomatoes=self.min_tomatoes)
+
+
+def _depth_edges(depth: FloatArray, jump: float) -> BoolArray:
+    # Mark the far pixel of every neighbouring pair whose depths differ by more than ``jump``;
+    # the near object keeps its pixels. NaN (no return) never makes an edge.
+    edges = np.zeros(depth.shape, dtype=bool)
+    with np.errstate(invalid="ignore"):
+        for axis in (0, 1):
+            a = depth.take(range(depth.shape[axis] - 1), axis=axis)
+            b = depth.take(range(1, depth.shape[axis]), axis=axis)
+            far_b = (b - a) > jump
+            far_a = (a - b) > jump
+            if axis == 0:
+                edges[1:, :] |= far_b
+                edges[:-1, :] |= far_a
+            else:
+                edges[:, 1:] |= far_b
+                edges[:, :-1] |= far_a
+    return edges
+
+
+def _split(blob: BoolArray, depth: FloatArray, radius_at_1m: float) -> list[BoolArray]:
+    # One blob may hold several side-by-side tomatoes: split it at the peaks of its distance
+    # transform, each pixel going to the peak whose inscribed circle it is closest to.
+    values = depth[blob]
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return [blob]
+    expected = radius_at_1m / float(np.median(values))
+    distance = ndimage.distance_transform_edt(np.pad(blob, 1))[1:-1, 1:-1]
+    if blob.sum() < 1.6 * math.pi * expected**2:
+        return [blob]
+    size = max(3, int(expected))
+    peaks = (distance == ndimage.maximum_filter(distance, size=size)) & (distance >= 0.45 * expected)
+    labels, count = ndimage.label(peaks)
+    if count <= 1:
+        return [blob]
+    centres = np.array(ndimage.center_of_mass(peaks, labels, range(1, count + 1)))
+    strength = np.array(ndimage.maximum(distance, labels, range(1, count + 1)))
+    keep: list[int] = []
+    for i in np.argsort(-strength):
+        if all(np.hypot(*(centres[i] - centres[j])) > 0.9 * max(strength[i], strength[j])
+               for j in keep):
+            keep.append(int(i))
+    if len(keep) <= 1:
+        return [blob]
+    rows, cols = np.nonzero(blob)
+    points = np.column_stack([rows, cols]).astype(np.float64)
+    cost = np.stack([np.hypot(*(points - centres[i]).T) - strength[i] for i in keep])
+    owner = np.argmin(cost, axis=0)
+    parts = []
+    for n in range(len(keep)):
+        part = np.zeros_like(blob)
+        part[rows[owner == n], cols[owner == n]] = True
+        parts.append(part)
+    return parts

@@ -1,0 +1,80 @@
+"""Skill A: scan upward along the stem over a region of interest.
+
+The world model predicts the region: from the lowest predicted truss to the highest predicted
+leaf-removal level. The camera stands on the robot's side of the stem at a fixed standoff, aims
+horizontally at the stem axis, and steps upward by the vertical field of view (less an overlap),
+so that the whole region is seen with as few viewpoints as possible.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from reasoner.errors import SkillError
+from skills.base import PlannedView, Skill, Vec3, check_finite
+
+
+@dataclass(frozen=True)
+class ScanConfig:
+    """Parameters of Skill A (names as in ``ontology/skills.ttl``).
+
+    Attributes:
+        stem_axis: (x, y) of the stem axis, robot base frame.
+        z_low: lowest robot-frame height to cover (the lowest predicted truss centre).
+        z_high: highest robot-frame height to cover (the highest predicted leaf-removal level).
+        standoff: horizontal camera distance from the stem axis (m).
+        fov: (horizontal, vertical) field of view (rad) of the camera.
+        overlap: fraction of the vertical field shared by consecutive viewpoints.
+        margin: extra height (m) covered below ``z_low`` and above ``z_high``, for the tomatoes
+            of a truss whose centre lies at the edge.
+        near_side: how far in front of the stem axis (m) coverage is computed: a truss centre
+            hangs up to about this much closer to the camera than the stem.
+    """
+
+    stem_axis: tuple[float, float]
+    z_low: float
+    z_high: float
+    standoff: float = 0.40
+    fov: tuple[float, float] = (math.radians(69.4), math.radians(55.0))
+    overlap: float = 0.2
+    margin: float = 0.04
+    near_side: float = 0.10
+
+
+class ScanSkill(Skill[ScanConfig]):
+    """Skill A executor: viewpoints stacked along the stem, facing it from the robot's side."""
+
+    name = "A"
+
+    def plan(self, config: ScanConfig) -> list[PlannedView]:
+        """Viewpoints bottom-up at heights spaced by the vertical field of view."""
+        check_finite("ScanConfig", *config.stem_axis, config.z_low, config.z_high,
+                     config.standoff, *config.fov, config.overlap, config.margin)
+        if config.z_high < config.z_low:
+            raise SkillError(f"Skill A: z_high {config.z_high} is below z_low {config.z_low}")
+        if not 0 <= config.overlap < 1 or config.standoff <= config.near_side:
+            raise SkillError("Skill A: overlap must be in [0, 1) and standoff beyond near_side")
+        sx, sy = config.stem_axis
+        distance = math.hypot(sx, sy)
+        if distance <= config.standoff:
+            raise SkillError("Skill A: the stem is closer to the robot than the standoff")
+        ux, uy = -sx / distance, -sy / distance
+        seen = config.standoff - config.near_side
+        half = config.fov[1] / 2
+        band = 2 * seen * math.tan(half)
+        step = band * (1 - config.overlap)
+        low = config.z_low - config.margin
+        high = config.z_high + config.margin
+        count = max(1, math.ceil((high - low - band) / step - 1e-9) + 1)
+        first = low + band / 2
+        last = max(first, high - band / 2)
+        heights = [first] if count == 1 else [first + (last - first) * i / (count - 1)
+                                              for i in range(count)]
+        camera_xy = (sx + ux * config.standoff, sy + uy * config.standoff)
+        views = []
+        for z in heights:
+            position: Vec3 = (camera_xy[0], camera_xy[1], z)
+            target: Vec3 = (sx, sy, z)
+            views.append(PlannedView(candidates=((position, target),), observes=(seen, half)))
+        return views

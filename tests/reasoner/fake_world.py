@@ -1,0 +1,52 @@
+"""A duck-typed stand-in for the robot and the simulator: skill executors that see a list of
+ground-truth trusses, some hidden from the front by a leaf (visible from the side)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from reasoner.query_machine import SkillRequest
+from reasoner.records import DetectionRecord, ExecutionRecord, ViewpointRecord
+
+
+@dataclass
+class FakeTruss:
+    position: tuple[float, float, float]
+    hidden_from_front: bool = False
+
+
+@dataclass
+class FakeWorld:
+    trusses: list[FakeTruss]
+    reachable: bool = True
+    calls: list[str] = field(default_factory=list)
+
+    def scan(self, request: SkillRequest) -> ExecutionRecord:
+        self.calls.append("scan")
+        n = max(1, math.ceil((request.z_high - request.z_low) / 0.3))
+        views = [ViewpointRecord((request.stem_axis[0] - 0.5, 0.0, request.z_low + 0.3 * i),
+                                 (request.stem_axis[0], 0.0, request.z_low + 0.3 * i), True)
+                 for i in range(n)]
+        seen = [DetectionRecord(t.position, 0.02, 8) for t in self.trusses
+                if not t.hidden_from_front and request.z_low - 0.1 <= t.position[2] <= request.z_high + 0.1]
+        return ExecutionRecord(skill=request.skill.iri, viewpoints=views, detections=seen,
+                               events=["completed"])
+
+    def look_around(self, request: SkillRequest) -> ExecutionRecord:
+        self.calls.append("look_around")
+        assert request.target is not None
+        views = [ViewpointRecord((request.target[0] - 0.4, side * 0.3, request.target[2]),
+                                 request.target, self.reachable, "" if self.reachable else "ik")
+                 for side in (-1, 1)]
+        if not self.reachable:
+            return ExecutionRecord(skill=request.skill.iri, viewpoints=views,
+                                   events=["unreachable_viewpoint"])
+        seen = [DetectionRecord(t.position, 0.02, 8) for t in self.trusses
+                if abs(t.position[2] - request.target[2]) < 0.25]
+        inside = any(request.z_low <= d.position[2] <= request.z_high for d in seen)
+        return ExecutionRecord(skill=request.skill.iri, viewpoints=views, detections=seen,
+                               events=["completed", "found" if inside else "nothing_seen"])
+
+    def executors(self) -> dict[str, object]:
+        return {"scan": self.scan, "look_around": self.look_around}

@@ -1,0 +1,111 @@
+"""The query machine on a fake world: what the rules decide, and what the world model records."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from reasoner.query_machine import QueryMachine, TaskOutcome
+from reasoner.world_model import WorldModel
+from tests.reasoner.fake_world import FakeTruss, FakeWorld
+
+EXAMPLES = Path(__file__).parents[2] / "examples"
+
+
+def _run(world: FakeWorld, model: str = "three_truss") -> tuple[WorldModel, TaskOutcome]:
+    wm = WorldModel()
+    plant = wm.load_plant(model)
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    task = wm.start_task(plant)
+    outcome = QueryMachine(wm, plant, world.executors()).run(task)  # type: ignore[arg-type]
+    return wm, outcome
+
+
+def _concluded(wm: WorldModel, outcome: TaskOutcome) -> dict[str, float]:
+    assert outcome.concluded is not None
+    detections = {d.iri: d.position for d in wm.detections(outcome.task)}
+    return {t.value.rsplit("/", 1)[-1]: detections[d][2]
+            for d, t in wm.associations(outcome.concluded).items()}
+
+
+def test_all_trusses_visible_concludes_after_skill_a_alone() -> None:
+    world = FakeWorld([FakeTruss((0.87, 0, 0.36)), FakeTruss((0.87, 0, 0.58)),
+                       FakeTruss((0.87, 0, 0.80))])
+    wm, outcome = _run(world)
+    assert outcome.status == "done" and world.calls == ["scan"]
+    assert _concluded(wm, outcome) == {"truss1": 0.36, "truss2": 0.58, "truss3": 0.80}
+
+
+def test_lowest_truss_hidden_is_found_by_skill_b_at_the_predicted_height() -> None:
+    world = FakeWorld([FakeTruss((0.87, 0, 0.36), hidden_from_front=True),
+                       FakeTruss((0.87, 0, 0.58)), FakeTruss((0.87, 0, 0.80))])
+    wm, outcome = _run(world)
+    assert outcome.status == "done" and world.calls == ["scan", "look_around"]
+    assert _concluded(wm, outcome) == {"truss1": 0.36, "truss2": 0.58, "truss3": 0.80}
+    states = [h.state for h in wm.hypotheses(outcome.task)]
+    assert states == ["superseded", "confirmed"]
+
+
+def test_unreachable_skill_b_ends_undetermined_not_in_an_exception() -> None:
+    world = FakeWorld([FakeTruss((0.87, 0, 0.36), hidden_from_front=True),
+                       FakeTruss((0.87, 0, 0.58)), FakeTruss((0.87, 0, 0.80))], reachable=False)
+    wm, outcome = _run(world)
+    assert outcome.status == "undetermined" and outcome.concluded is None
+    (execution,) = [e for e in wm.executions(outcome.task) if "unreachable_viewpoint" in e.events]
+    assert execution.reached == 0
+    assert [h.state for h in wm.hypotheses(outcome.task)] == ["open"]
+
+
+def test_an_extra_truss_beside_the_plant_is_an_outlier_and_the_task_concludes() -> None:
+    world = FakeWorld([FakeTruss((0.87, 0, 0.36)), FakeTruss((0.87, 0, 0.58)),
+                       FakeTruss((0.95, 0.22, 0.68)), FakeTruss((0.87, 0, 0.80))])
+    wm, outcome = _run(world)
+    assert outcome.status == "done"
+    assert _concluded(wm, outcome) == {"truss1": 0.36, "truss2": 0.58, "truss3": 0.80}
+    assert len(wm.outliers(outcome.concluded)) == 1  # type: ignore[arg-type]
+
+
+def test_an_empty_look_refutes_a_hypothesis_and_the_provenance_query_says_why() -> None:
+    # 0.465 and 0.665 fit both (truss1, truss2) and (truss2, truss3); truss3 is hidden
+    world = FakeWorld([FakeTruss((0.87, 0, 0.465)), FakeTruss((0.87, 0, 0.665)),
+                       FakeTruss((0.87, 0, 0.90), hidden_from_front=True)])
+    wm, outcome = _run(world)
+    assert outcome.status == "done"
+    assert _concluded(wm, outcome) == {"truss1": 0.465, "truss2": 0.665, "truss3": 0.90}
+    refuted = [h for h in wm.hypotheses(outcome.task) if h.state == "refuted"]
+    assert len(refuted) == 1
+    text = (EXAMPLES / "why_refuted.rq").read_text()
+    graphs = wm.graphs()
+    _, rows = wm.backend.select(text, substitutions={"hypothesis": refuted[0].iri},
+                                    default_graph=graphs, named_graphs=graphs)
+    (row,) = rows
+    assert row["truss"].value.endswith("/truss1")
+    assert row["skillLabel"].value == "Skill B"
+    assert row["plannedFor"] == refuted[0].iri
+    assert "decide.lp" in row["rules"].value
+    assert float(row["zMax"].value) < 0.465
+
+
+def test_a_four_truss_plant_runs_with_no_code_change() -> None:
+    world = FakeWorld([FakeTruss((0.87, 0, 0.30)), FakeTruss((0.87, 0, 0.50)),
+                       FakeTruss((0.87, 0, 0.70), hidden_from_front=True),
+                       FakeTruss((0.87, 0, 0.90))])
+    wm, outcome = _run(world, "four_truss")
+    assert outcome.status == "done"
+    assert _concluded(wm, outcome) == {"truss1": 0.30, "truss2": 0.50, "truss3": 0.70, "truss4": 0.90}
+
+
+@pytest.mark.parametrize("hidden", [(0,), (1,), (0, 2)])
+def test_every_decision_is_recorded_with_its_rules_and_status(hidden: tuple[int, ...]) -> None:
+    heights = (0.36, 0.58, 0.80)
+    world = FakeWorld([FakeTruss((0.87, 0, z), hidden_from_front=i in hidden)
+                       for i, z in enumerate(heights)])
+    wm, outcome = _run(world)
+    rows = wm.select("""PREFIX hg: <https://w3id.org/hypograph/core#>
+        SELECT ?task ?decision ?status WHERE { GRAPH ?g {
+          ?decision a hg:Decision ; hg:partOfTask ?task ; hg:status ?status ; hg:ruleFile "decide.lp" } }""",
+                     {"task": outcome.task})
+    assert len(rows) == outcome.decisions
+    assert sorted(r["status"].value for r in rows)[-1] in ("running", "done", "undetermined")
+    assert outcome.status == "done"

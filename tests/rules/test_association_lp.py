@@ -1,0 +1,197 @@
+"""association.lp: every optimal matching of the detections to the model trusses, as a set."""
+
+from __future__ import annotations
+
+import pytest
+from clingo import Function
+from rule_cases import answer, answers, case_text, run
+
+from reasoner.resources import rule_file
+from reasoner.rule_engine import Value, atoms, fact, parse_facts, solve
+
+# (plant, facts, expected optimal answer sets over assign/2 and outlier/1)
+CASES = [
+    pytest.param(
+        "three_truss_wide",
+        "detection(d1, 560, 80). detection(d2, 760, 80).",
+        {
+            answer("assign(d1,truss1) assign(d2,truss2)"),
+            answer("assign(d1,truss2) assign(d2,truss3)"),
+        },
+        id="two-detections-200mm-apart-without-absolute-constraint-give-two-hypotheses",
+    ),
+    pytest.param(
+        "three_truss",
+        "detection(d1, 600, 80). detection(d2, 830, 80).",
+        {answer("assign(d1,truss2) assign(d2,truss3)")},
+        id="absolute-ranges-leave-one-hypothesis-for-600-and-830",
+    ),
+    pytest.param(
+        "three_truss",
+        "detection(d1, 465, 80). detection(d2, 665, 80).",
+        {
+            answer("assign(d1,truss1) assign(d2,truss2)"),
+            answer("assign(d1,truss2) assign(d2,truss3)"),
+        },
+        id="detections-where-absolute-ranges-overlap-give-two-hypotheses",
+    ),
+    pytest.param(
+        "three_truss",
+        "detection(d1, 375, 80). detection(d2, 500, 80). detection(d3, 605, 80). "
+        "detection(d4, 835, 80).",
+        {answer("assign(d1,truss1) assign(d3,truss2) assign(d4,truss3) outlier(d2)")},
+        id="extra-detection-between-two-trusses-is-an-outlier",
+    ),
+    pytest.param(
+        "three_truss",
+        "detection(d1, 375, 80). detection(d2, 605, 220). detection(d3, 835, 80).",
+        {answer("assign(d1,truss1) assign(d3,truss3) outlier(d2)")},
+        id="detection-220mm-from-the-stem-axis-is-an-outlier",
+    ),
+    pytest.param(
+        "three_truss",
+        "detection(d1, 600, 80). detection(d2, 650, 80).",
+        {
+            answer("assign(d1,truss2) outlier(d2)"),
+            answer("assign(d2,truss2) outlier(d1)"),
+            answer("assign(d2,truss3) outlier(d1)"),
+        },
+        id="detections-50mm-apart-cannot-both-be-trusses",
+    ),
+    pytest.param(
+        "three_truss_wide",
+        "detection(d1, 560, 80). detection(d2, 760, 80). empty(look1, 250, 420).",
+        {answer("assign(d1,truss1) assign(d2,truss2)")},
+        # truss1 would be at 260-400 if d1 were truss2: that is where look1 saw nothing.
+        id="observed-empty-region-removes-hypothesis-that-predicts-a-missing-truss-there",
+    ),
+    pytest.param(
+        "three_truss_wide",
+        "detection(d1, 560, 80). detection(d2, 760, 80). empty(look1, 300, 420).",
+        {
+            answer("assign(d1,truss1) assign(d2,truss2)"),
+            answer("assign(d1,truss2) assign(d2,truss3)"),
+        },
+        id="empty-region-covering-part-of-the-prediction-removes-nothing",
+    ),
+    pytest.param(
+        "four_truss",
+        "detection(d1, 375, 80). detection(d2, 605, 80). detection(d3, 835, 80). "
+        "detection(d4, 1065, 80).",
+        {answer("assign(d1,truss1) assign(d2,truss2) assign(d3,truss3) assign(d4,truss4)")},
+        id="four-truss-plant-all-seen",
+    ),
+    pytest.param(
+        "four_truss",
+        "detection(d1, 700, 80). detection(d2, 930, 80).",
+        {
+            answer("assign(d1,truss2) assign(d2,truss3)"),
+            answer("assign(d1,truss3) assign(d2,truss4)"),
+        },
+        id="four-truss-plant-two-seen-gives-two-hypotheses",
+    ),
+    pytest.param(
+        "three_truss",
+        "",
+        {answer("")},
+        id="no-detections-give-one-matching-with-every-truss-missing",
+    ),
+    pytest.param(
+        "iri_plant",
+        'detection("https://example.org/d1", 375, 80). detection("https://example.org/d2", 605, 80).',
+        {
+            answer(
+                'assign("https://example.org/d1","https://example.org/plant1#truss1") '
+                'assign("https://example.org/d2","https://example.org/plant1#truss2")'
+            )
+        },
+        id="iri-identifiers-work-like-constants",
+    ),
+    pytest.param(
+        None,
+        "truss(t1, 1). truss(t2, 2). abs_range(t1, 300, 800). abs_range(t2, 300, 800). "
+        "detection(d1, 400, 0). detection(d2, 600, 0).",
+        {answer("assign(d1,t1) assign(d2,t2)")},
+        id="without-spacings-the-order-along-the-stem-still-holds",
+    ),
+    pytest.param(
+        None,
+        "truss(t1, 1). truss(t2, 2). abs_range(t1, 300, 320). abs_range(t2, 400, 1000). "
+        "spacing(t1, t2, 180, 200). detection(d1, 700, 0).",
+        {answer("outlier(d1)")},
+        # As t2, d1 would put t1 at 500-520, outside t1's own range: no room for t1.
+        id="detection-leaving-no-room-for-a-missing-truss-is-an-outlier",
+    ),
+    pytest.param(
+        None,
+        "truss(t1, 1). abs_range(t1, 300, 450). detection(d1, 465, 0).",
+        {answer("outlier(d1)")},
+        id="without-tolerance-15mm-above-the-range-is-outside",
+    ),
+    pytest.param(
+        None,
+        "truss(t1, 1). abs_range(t1, 300, 450). detection(d1, 465, 0). tolerance(20).",
+        {answer("assign(d1,t1)")},
+        id="tolerance-widens-the-range",
+    ),
+]
+
+
+@pytest.mark.parametrize(("plant", "facts", "expected"), CASES)
+def test_optimal_matchings(plant: str | None, facts: str, expected: set[frozenset[str]]) -> None:
+    result = run("association", plant, facts, optimal_only=True)
+    assert result.exhausted
+    assert answers(result, "assign", "outlier") == expected
+
+
+def test_missing_trusses_are_those_without_a_detection() -> None:
+    result = run(
+        "association",
+        "three_truss",
+        "detection(d1, 600, 80). detection(d2, 830, 80).",
+        optimal_only=True,
+    )
+    assert answers(result, "missing") == {answer("missing(truss1)")}
+
+
+def test_shows_only_its_outputs() -> None:
+    result = run(
+        "association",
+        "three_truss",
+        "detection(d1, 465, 80). detection(d2, 665, 80).",
+        optimal_only=True,
+    )
+    assert {atom.name for model in result.models for atom in model} == {"assign", "missing"}
+
+
+EMPTY_REGIONS = [(260, 400), (250, 420), (270, 420), (900, 1100), (920, 1060), (930, 1100)]
+
+
+@pytest.mark.parametrize(
+    ("lo", "hi"), EMPTY_REGIONS, ids=[f"{lo}-{hi}" for lo, hi in EMPTY_REGIONS]
+)
+def test_empty_region_forbids_what_prediction_lp_predicts_inside_it(lo: int, hi: int) -> None:
+    # association.lp tests the predicted range by comparing single bounds; prediction.lp computes
+    # it with max/min. Both must agree on which matching an empty region forbids.
+    seen = "detection(d1, 560, 80). detection(d2, 760, 80)."
+    before = run("association", "three_truss_wide", seen, optimal_only=True)
+    survivors = set()
+    for index, model in enumerate(before.models):
+        ranges = _predicted_ranges("three_truss_wide", seen, f"h{index}", atoms(model, "assign", 2))
+        if not any(lo <= low and high <= hi for low, high in ranges):
+            survivors.add(frozenset(str(atom) for atom in model if atom.name == "assign"))
+    after = run(
+        "association", "three_truss_wide", f"{seen} empty(e, {lo}, {hi}).", optimal_only=True
+    )
+    assert survivors  # every region here leaves a hypothesis, so the optimum stays the same
+    assert answers(after, "assign") == survivors
+
+
+def _predicted_ranges(
+    plant: str, seen: str, hypothesis: str, assigned: list[tuple[Value, ...]]
+) -> list[tuple[int, int]]:
+    facts = parse_facts(case_text(plant, seen))
+    facts.append(fact("hypothesis", hypothesis, "f"))
+    facts += [fact("assoc", hypothesis, Function(str(d)), Function(str(t))) for d, t in assigned]
+    result = solve([rule_file("prediction")], facts)
+    return [(int(lo), int(hi)) for _, _, lo, hi in atoms(result.models[0], "predicted", 4)]

@@ -1,0 +1,91 @@
+"""Every example facts file in rules/examples/ gives what its header comment promises."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from rule_cases import answer
+
+from reasoner.resources import rule_file, rules_dir
+from reasoner.rule_engine import solve
+
+EXAMPLES = rules_dir() / "examples"
+
+# (rule file, example, options, expected answer sets as atom texts)
+CASES = [
+    pytest.param(
+        "association",
+        "three_truss_two_detections",
+        True,
+        {
+            answer("assign(d1,truss1) assign(d2,truss2) missing(truss3) outlier(d3)"),
+            answer("assign(d1,truss2) assign(d2,truss3) missing(truss1) outlier(d3)"),
+        },
+        id="association-two-hypotheses",
+    ),
+    pytest.param(
+        "prediction",
+        "three_truss_two_hypotheses",
+        False,
+        {
+            answer(
+                "missing(h1,truss3) predicted(h1,truss3,825,965) "
+                "missing(h2,truss1) predicted(h2,truss1,280,305)"
+            )
+        },
+        id="prediction-of-the-two-hypotheses",
+    ),
+]
+
+
+@pytest.mark.parametrize(("rules", "example", "optimal_only", "expected"), CASES)
+def test_example(
+    rules: str, example: str, optimal_only: bool, expected: set[frozenset[str]]
+) -> None:
+    result = solve([rule_file(rules), EXAMPLES / f"{example}.lp"], [], optimal_only=optimal_only)
+    assert result.messages == []
+    assert {frozenset(map(str, model)) for model in result.models} == expected
+
+
+@pytest.mark.parametrize(
+    ("example", "expected"),
+    [
+        (
+            "decide_after_scan",
+            "continue plan(skill_b,h1,truss3) plan(skill_b,h2,truss1) "
+            "target(h1,truss3,825,965) target(h2,truss1,280,305)",
+        ),
+        (
+            "decide_after_empty_look",
+            "refuted(h2,look1,truss1) concluded(h1) continue plan(skill_b,h1,truss3)",
+        ),
+    ],
+)
+def test_decide_example(example: str, expected: str) -> None:
+    result = solve([rule_file("decide"), EXAMPLES / f"{example}.lp"], [], max_models=1)
+    assert result.messages == []
+    assert answer(expected) <= set(map(str, result.models[0]))
+
+
+def test_association_example_runs_with_the_clingo_command(tmp_path: Path) -> None:
+    completed = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "clingo",
+            str(rule_file("association")),
+            str(EXAMPLES / "three_truss_two_detections.lp"),
+            "--opt-mode=optN",
+            "0",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=str(tmp_path),
+    )
+    assert "OPTIMUM FOUND" in completed.stdout
+    assert "info:" not in completed.stderr and "warning:" not in completed.stderr
+    assert "assign(d1,truss1) assign(d2,truss2)" in completed.stdout

@@ -1,0 +1,71 @@
+"""skill_plan.lp: Algorithm 2 - scan the region first, then look where each hypothesis says."""
+
+from __future__ import annotations
+
+import pytest
+from rule_cases import answer, answers, run
+
+SKILLS = (
+    "skill(scan). capability(scan, region_scan). "
+    "skill(look). capability(look, targeted_look). "
+    "required(truss1). required(truss2). required(truss3). "
+)
+HYPOTHESES = (
+    "possible(h1). assoc(h1, d1, truss1). assoc(h1, d2, truss2). "
+    "missing(h1, truss3). predicted(h1, truss3, 825, 965). "
+    "possible(h2). assoc(h2, d1, truss2). assoc(h2, d2, truss3). "
+    "missing(h2, truss1). predicted(h2, truss1, 280, 305). "
+)
+BOTH_LOOKS = (
+    "plan(look,h1,truss3) target(h1,truss3,825,965) "
+    "plan(look,h2,truss1) target(h2,truss1,280,305) skill_left"
+)
+
+# (facts, the one answer set)
+CASES = [
+    pytest.param(SKILLS, "plan(scan) skill_left", id="region-scan-first"),
+    pytest.param(SKILLS + "executed(scan).", "", id="region-scan-only-once"),
+    pytest.param(
+        SKILLS + "executed(scan). " + HYPOTHESES,
+        BOTH_LOOKS,
+        id="targeted-look-per-hypothesis-and-missing-truss",
+    ),
+    pytest.param(
+        SKILLS + HYPOTHESES,
+        BOTH_LOOKS,
+        id="no-region-scan-once-something-is-associated",
+    ),
+    pytest.param(
+        SKILLS + "executed(scan). executed(look). looked(look1, 260, 320). " + HYPOTHESES,
+        "plan(look,h1,truss3) target(h1,truss3,825,965) skill_left",
+        id="look-not-repeated-once-aimed-at-the-prediction",
+    ),
+    pytest.param(
+        SKILLS + "executed(scan). looked(look1, 290, 320). " + HYPOTHESES,
+        BOTH_LOOKS,
+        id="look-aimed-at-part-of-the-prediction-does-not-count",
+    ),
+    pytest.param(
+        SKILLS + "executed(scan). " + HYPOTHESES.replace("possible(h2). ", ""),
+        "plan(look,h1,truss3) target(h1,truss3,825,965) skill_left",
+        id="no-look-for-a-refuted-hypothesis",
+    ),
+    pytest.param(
+        SKILLS.replace("required(truss3). ", "") + "executed(scan). " + HYPOTHESES,
+        "plan(look,h2,truss1) target(h2,truss1,280,305) skill_left",
+        id="no-look-for-a-truss-above-the-leaf-removal-level",
+    ),
+    pytest.param(
+        "skill(scan). capability(scan, region_scan). required(truss1). executed(scan). "
+        + HYPOTHESES,
+        "",
+        id="no-look-without-a-targeted-look-skill",
+    ),
+    pytest.param(SKILLS + HYPOTHESES + "done.", "", id="nothing-when-done"),
+    pytest.param(SKILLS + "done.", "", id="not-even-a-scan-when-done"),
+]
+
+
+@pytest.mark.parametrize(("facts", "expected"), CASES)
+def test_plan(facts: str, expected: str) -> None:
+    assert answers(run("skill_plan", None, facts)) == {answer(expected)}

@@ -1,0 +1,85 @@
+"""Skill B: the arc around a predicted truss, its fallbacks and its events."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from reasoner.errors import SkillError
+from skills.base import Event
+from skills.look_around import LookAroundConfig, LookAroundSkill
+
+STEM = (0.95, 0.0)
+TARGET = (0.87, 0.0, 0.40)
+
+
+def config(**changes) -> LookAroundConfig:
+    values = dict(stem_axis=STEM, target=TARGET, z_low=0.34, z_high=0.46)
+    values.update(changes)
+    return LookAroundConfig(**values)
+
+
+def test_the_arc_surrounds_the_target_on_the_robot_side_and_aims_at_it():
+    skill = LookAroundSkill()
+    skill.configure(config())
+    views = skill.planned()
+    assert len(views) == 2
+    for view in views:
+        position, look_at = view.candidates[0]
+        assert look_at == TARGET
+        assert position[2] == TARGET[2]
+        assert math.dist(position[:2], TARGET[:2]) == pytest.approx(0.40)
+        assert position[0] < TARGET[0]  # robot side
+    sides = sorted(v.candidates[0][0][1] for v in views)
+    assert sides[0] < 0 < sides[1]  # one left, one right
+    angle = math.atan2(abs(sides[1]), TARGET[0] - views[0].candidates[0][0][0])
+    assert math.degrees(angle) == pytest.approx(50.0, abs=0.1)
+
+
+def test_a_hidden_truss_in_the_predicted_region_is_found(make_rig, make_truss):
+    skill = LookAroundSkill()
+    skill.configure(config())
+    result = skill.execute(make_rig(spheres=make_truss(TARGET)))
+    assert result.skill == "B"
+    assert list(result.events) == [Event.FOUND, Event.COMPLETED]
+    assert any(math.dist(d.position, TARGET) < 0.03 for d in result.detections)
+
+
+def test_nothing_in_the_predicted_region_is_reported_as_nothing_seen(make_rig, make_truss):
+    # A truss far above the predicted range does not count.
+    skill = LookAroundSkill()
+    skill.configure(config())
+    result = skill.execute(make_rig(spheres=make_truss((0.87, 0.0, 0.62))))
+    assert Event.NOTHING_SEEN in result.events and Event.FOUND not in result.events
+    assert result.covered_z is not None
+    assert result.covered_z[0] < 0.34 and result.covered_z[1] > 0.46
+
+
+def test_an_unreachable_height_is_retried_higher_before_giving_up(make_rig):
+    rig = make_rig(reachable=lambda position: position[2] > TARGET[2] + 0.05)
+    skill = LookAroundSkill()
+    skill.configure(config())
+    result = skill.execute(rig)
+    assert Event.UNREACHABLE_VIEWPOINT not in result.events
+    assert result.reached_viewpoints == 2
+    assert [v.reached for v in result.viewpoints] == [False, True, False, True]
+
+
+def test_with_no_reachable_viewpoint_nothing_is_claimed(make_rig):
+    skill = LookAroundSkill()
+    skill.configure(config())
+    result = skill.execute(make_rig(reachable=lambda position: False))
+    assert list(result.events) == [Event.UNREACHABLE_VIEWPOINT, Event.UNREACHABLE_VIEWPOINT,
+                                   Event.COMPLETED]
+    assert result.covered_z is None
+    assert result.detections == ()
+
+
+def test_an_impossible_configuration_is_a_skill_error():
+    with pytest.raises(SkillError):
+        LookAroundSkill().configure(config(z_low=0.5, z_high=0.4))
+    with pytest.raises(SkillError):
+        LookAroundSkill().configure(config(target=(0.87, math.inf, 0.4)))
+    with pytest.raises(SkillError):
+        LookAroundSkill().configure(config(azimuths=()))

@@ -1,0 +1,124 @@
+"""Skill A: planning the upward scan and executing it on a fake rig."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from reasoner.errors import SkillError
+from skills.base import CameraRig, Event, RGBDImage
+from skills.scan import ScanConfig, ScanSkill
+
+STEM = (0.95, 0.0)
+
+
+def planned_positions(config: ScanConfig):
+    skill = ScanSkill()
+    skill.configure(config)
+    return [view.candidates[0] for view in skill.planned()]
+
+
+def test_the_fake_rig_satisfies_the_rig_protocol(fake_rig):
+    assert isinstance(fake_rig, CameraRig)
+
+
+def test_the_scan_covers_the_region_with_few_horizontal_viewpoints_on_the_robot_side():
+    # ROI of the three-truss model: lowest truss 0.30 m to the highest leaf-removal level 1.10.
+    config = ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10)
+    views = planned_positions(config)
+    assert 3 <= len(views) <= 5
+    half = config.fov[1] / 2
+    seen = (config.standoff - config.near_side) * math.tan(half)
+    heights = [position[2] for position, _ in views]
+    assert heights == sorted(heights)
+    assert heights[0] - seen <= config.z_low and heights[-1] + seen >= config.z_high
+    assert all(b - a <= 2 * seen for a, b in zip(heights, heights[1:], strict=False))
+    for position, target in views:
+        assert position[2] == target[2]  # aimed horizontally
+        assert math.dist(position[:2], STEM) == pytest.approx(config.standoff)
+        assert position[0] < STEM[0]  # between the robot (origin) and the stem
+        assert target[:2] == STEM
+
+
+def test_a_taller_region_needs_more_viewpoints():
+    short = planned_positions(ScanConfig(stem_axis=STEM, z_low=0.3, z_high=0.5))
+    tall = planned_positions(ScanConfig(stem_axis=STEM, z_low=0.3, z_high=1.4))
+    assert len(short) == 1
+    assert len(tall) > len(short)
+
+
+@pytest.mark.parametrize(
+    "config",
+    [
+        ScanConfig(stem_axis=STEM, z_low=1.0, z_high=0.5),
+        ScanConfig(stem_axis=STEM, z_low=float("nan"), z_high=1.0),
+        ScanConfig(stem_axis=(0.2, 0.0), z_low=0.3, z_high=1.0),
+    ],
+    ids=["z_high below z_low", "nan height", "stem inside standoff"],
+)
+def test_an_impossible_configuration_is_a_skill_error(config):
+    with pytest.raises(SkillError):
+        ScanSkill().configure(config)
+
+
+def test_executing_before_configure_is_a_skill_error(fake_rig):
+    with pytest.raises(SkillError, match="configure"):
+        ScanSkill().execute(fake_rig)
+
+
+def test_the_scan_finds_the_trusses_in_its_region(make_rig, make_truss):
+    centres = [(0.87, 0.0, 0.38), (0.87, 0.02, 0.62), (0.87, -0.02, 0.86)]
+    rig = make_rig(spheres=[s for c in centres for s in make_truss(c)])
+    skill = ScanSkill()
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, fov=rig.fov()))
+    result = skill.execute(rig)
+    assert result.skill == "A"
+    assert list(result.events) == [Event.COMPLETED]
+    assert len(result.detections) == 3
+    for detection, centre in zip(result.detections, centres, strict=True):
+        assert math.dist(detection.position, centre) < 0.03
+    assert result.covered_z is not None
+    assert result.covered_z[0] <= 0.30 and result.covered_z[1] >= 1.10
+
+
+def test_an_unreachable_viewpoint_is_skipped_and_reported(make_rig):
+    # The arm cannot reach above 0.9 m: the top viewpoint is skipped, the scan goes on.
+    rig = make_rig(reachable=lambda position: position[2] < 0.9)
+    skill = ScanSkill(keep_images=True)
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10))
+    result = skill.execute(rig)
+    assert result.events.count(Event.UNREACHABLE_VIEWPOINT) == 1
+    assert result.events[-1] == Event.COMPLETED
+    assert result.reached_viewpoints == len(result.viewpoints) - 1 == len(result.images)
+    unreachable = [v for v in result.viewpoints if not v.reached]
+    assert unreachable[0].reason and unreachable[0].position[2] > 0.9
+    assert result.covered_z is not None and result.covered_z[1] < 1.10
+
+
+def test_a_gap_in_coverage_shows_in_the_bands(make_rig):
+    skill = ScanSkill()
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, overlap=0.0))
+    middle = [v.candidates[0][0][2] for v in skill.planned()][1:-1]
+    rig = make_rig(reachable=lambda position: position[2] not in middle)
+    result = skill.execute(rig)
+    assert len(result.covered_bands) == 2
+    assert result.covered_z in result.covered_bands
+
+
+def test_a_failing_rig_raises_skill_error(make_rig):
+    rig = make_rig(fail_on_capture=True)
+    skill = ScanSkill()
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10))
+    with pytest.raises(SkillError, match="camera unplugged"):
+        skill.execute(rig)
+
+
+def test_the_images_are_kept_only_on_request(make_rig):
+    skill = ScanSkill()
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5))
+    result = skill.execute(make_rig())
+    assert result.images == ()
+    keeping = ScanSkill(keep_images=True)
+    keeping.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5))
+    assert all(isinstance(i, RGBDImage) for i in keeping.execute(make_rig()).images)
