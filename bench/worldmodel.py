@@ -6,15 +6,20 @@ What it measures (DESIGN §10):
   graph (the ``three_truss`` model, validated once and re-based per plant), a pose, and one task
   with a scan execution (3 truss detections), a family of 2 hypotheses (each with a missing
   truss and its predicted range) and a targeted-look execution with a looked region.
-* One decision of the query machine runs the read queries it needs, for one random plant:
-  ``trusses``, ``spacings``, ``leaf_deck``, ``detections``, ``hypotheses``, then for every
-  hypothesis ``associations`` and ``missing_trusses`` and, for every missing truss,
-  ``predicted_range``, then ``looked_regions`` and ``skills`` (13 queries here). On pyoxigraph
-  these are the :class:`reasoner.world_model.WorldModel` methods (query and conversion into
-  records); on rdflib the same ``.rq`` texts (prepared once, which is rdflib's fastest way),
-  with the same graph scoping (a default-graph-scoped query runs on ``dataset.graph(iri)``,
-  a ``GRAPH``-pattern query on a ``Dataset(default_union=False)``) and inputs bound with
-  ``initBindings``, on an rdflib ``Dataset`` converted once from the pyoxigraph store.
+* One decision of the query machine runs the read queries it needs, for one random plant
+  (those of ``QueryMachine.decision_facts`` and of planning the next skill):
+  ``trusses``, ``spacings``, ``leaf_deck``, ``required_trusses``, ``detections``,
+  ``executions``, ``hypotheses``, then for every hypothesis ``associations`` and
+  ``missing_trusses`` and, for every missing truss, ``predicted_range``, then
+  ``looked_regions`` and ``skills`` (15 queries here). On pyoxigraph these are the
+  :class:`reasoner.world_model.WorldModel` methods (query and conversion into records); on
+  rdflib the same ``.rq`` texts (prepared once, which is rdflib's fastest way), with the same
+  graph scoping (a default-graph-scoped query runs on ``dataset.graph(iri)``, a
+  ``GRAPH``-pattern query on a ``Dataset(default_union=False)``) and inputs bound with
+  ``initBindings``, on an rdflib ``Dataset`` converted once from the pyoxigraph store; both
+  must return the same number of rows per query.
+* For N > 1 a 1-plant store is built in the same process and its decisions are interleaved
+  with the big store's, so "× 1 plant" is robust against background load.
 * Reported: median and p95 per decision (ms), per-query medians, load time and RSS growth of
   the pyoxigraph store, and rdflib's median per decision with the ratio rdflib / pyoxigraph.
   Each size runs in a fresh subprocess, so the memory figures are not blurred by earlier sizes.
@@ -24,9 +29,10 @@ Targets (PASS/FAIL lines at the end): decision ≤ 1 ms median; at 10,000 plants
 
 Run from the repository root::
 
-    python bench/worldmodel.py                 # full run: 1, 100, 1,000, 10,000 plants (~5 min)
+    python bench/worldmodel.py                 # full run: 1, 100, 1,000, 10,000 plants (~4 min)
     python bench/worldmodel.py --quick         # 1 and 100 plants, fewer repeats (< 30 s)
     python bench/worldmodel.py --sizes 1,1000 --repeat 500 --rdflib-max 1000
+    python bench/worldmodel.py --queries /tmp/rewritten    # try .rq rewrites (same file names)
     python bench/worldmodel.py --markdown bench/WORLDMODEL_RESULTS.md   # also write the tables
 """
 
@@ -87,13 +93,18 @@ FULL_SIZES = (1, 100, 1_000, 10_000)
 QUICK_SIZES = (1, 100)
 # the per-query table, in the order one decision runs them
 QUERY_ORDER = (
-    "trusses", "spacings", "leaf_deck", "detections", "hypotheses", "associations",
-    "missing_trusses", "predicted_range", "looked_regions", "skills",
+    "trusses", "spacings", "leaf_deck", "required_trusses", "detections", "executions",
+    "hypotheses", "associations", "missing_trusses", "predicted_range", "looked_regions",
+    "skills",
 )
+# queries whose default graph is one named graph (the others read named graphs with GRAPH)
+DEFAULT_GRAPH_SCOPED = frozenset(
+    {"trusses", "spacings", "leaf_deck", "required_trusses", "hypotheses", "skills"})
 # query name -> .rq file; the scoping below mirrors reasoner/world_model.py
 RQ_FILE = {
     "trusses": "select_trusses", "spacings": "select_spacings",
-    "leaf_deck": "select_leaf_deck", "detections": "select_detections",
+    "leaf_deck": "select_leaf_deck", "required_trusses": "select_required_trusses",
+    "detections": "select_detections", "executions": "select_executions",
     "hypotheses": "select_hypotheses", "associations": "select_associations",
     "missing_trusses": "select_missing_trusses", "predicted_range": "select_predicted_position",
     "looked_regions": "select_looked_regions", "skills": "select_skills",
@@ -313,7 +324,9 @@ def decide_oxigraph(wm: WorldModel, plant: Plant, t: Timer) -> None:
     t("trusses", wm.trusses, plant.name)
     t("spacings", wm.spacings, plant.name)
     t("leaf_deck", wm.leaf_deck, plant.name)
+    t("required_trusses", wm.required_trusses, plant.name)
     t("detections", wm.detections, plant.task)
+    t("executions", wm.executions, plant.task)
     for h in t("hypotheses", wm.hypotheses, plant.task):
         t("associations", wm.associations, h.iri)
         for truss in t("missing_trusses", wm.missing_trusses, h.iri, plant.name):
@@ -362,7 +375,8 @@ def to_rdflib_dataset(wm: WorldModel) -> rdflib.Dataset:
 # query name -> its input variables, in the order the decision passes them
 INPUTS: dict[str, tuple[str, ...]] = {
     "trusses": ("plant",), "spacings": ("plant",), "leaf_deck": ("plant",),
-    "detections": ("task",), "hypotheses": ("task",), "associations": ("hypothesis",),
+    "required_trusses": ("plant",), "detections": ("task",), "executions": ("task",),
+    "hypotheses": ("task",), "associations": ("hypothesis",),
     "missing_trusses": ("hypothesis", "plant", "prior"),
     "predicted_range": ("hypothesis", "truss"), "looked_regions": ("task",), "skills": (),
 }
@@ -395,8 +409,7 @@ class RdflibWorld:
         rows: dict[str, int] = {}
 
         def run(name: str, *args: Any) -> list[Any]:
-            scoped = name in ("trusses", "spacings", "leaf_deck", "hypotheses", "skills")
-            result = (t(name, self.in_graph, name, *args) if scoped
+            result = (t(name, self.in_graph, name, *args) if name in DEFAULT_GRAPH_SCOPED
                       else t(name, self.in_dataset, name, *args))
             rows[name] = rows.get(name, 0) + len(result)
             return result
@@ -404,7 +417,9 @@ class RdflibWorld:
         run("trusses", prior, p)
         run("spacings", prior, p)
         run("leaf_deck", prior, p)
+        run("required_trusses", prior, p)
         run("detections", task)
+        run("executions", task)
         for row in run("hypotheses", HYPOTHESIS_INDEX_GRAPH, task):
             h = row["hypothesis"]
             run("associations", h)
@@ -425,7 +440,9 @@ def oxigraph_rows(wm: WorldModel, plant: Plant) -> dict[str, int]:
     add("trusses", len(wm.trusses(plant.name)))
     add("spacings", len(wm.spacings(plant.name)))
     add("leaf_deck", 1)
+    add("required_trusses", len(wm.required_trusses(plant.name)))
     add("detections", len(wm.detections(plant.task)))
+    add("executions", len(wm.executions(plant.task)))
     hyps = wm.hypotheses(plant.task)
     add("hypotheses", len(hyps))
     for h in hyps:

@@ -91,12 +91,13 @@ class Associator:
 
     def detection_facts(self, task: NamedNode) -> tuple[list[clingo.Symbol], list[NamedNode]]:
         """detection/3 (height above the stem base, distance from the stem axis) per detection."""
-        facts, iris = [], []
-        for d in self.wm.detections(task):
-            x, y, z = self.wm.to_plant_frame(self.plant, d.position)
-            facts.append(fact("detection", d.iri.value, mm(z), mm(math.hypot(x, y))))
-            iris.append(d.iri)
-        return facts, iris
+        detections = self.wm.detections(task)
+        if not detections:
+            return [], []
+        local = self.wm.to_plant_frame_many(self.plant, [d.position for d in detections])
+        facts = [fact("detection", d.iri.value, mm(z), mm(math.hypot(x, y)))
+                 for d, (x, y, z) in zip(detections, local, strict=True)]
+        return facts, [d.iri for d in detections]
 
     def evidence_facts(self, task: NamedNode) -> list[clingo.Symbol]:
         """empty/3 for every region a targeted look saw empty."""

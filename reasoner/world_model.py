@@ -123,6 +123,9 @@ class WorldModel:
         self.backend: Backend = RemoteStore(endpoint) if endpoint else LocalStore(path)
         self.max_extent = max_extent
         self._counters: dict[tuple[str, str], int] = {}
+        # chains of connections change only when a plant is loaded or posed, which this world
+        # model does itself (one writer per plant), so they are cached until then
+        self._chains: dict[tuple[str, str], FrameGraph] = {}
         if load_ontology:
             self.ensure_ontology()
 
@@ -220,6 +223,7 @@ class WorldModel:
     def insert(self, quads: Sequence[Quad]) -> None:
         """Write quads in one transaction (used to load several files all or nothing)."""
         self.backend.insert(quads)
+        self._chains.clear()
 
     def dataset_quads(self, path: Path) -> list[Quad]:
         """Parse a TriG or N-Quads file (e.g. a dump) into quads, or raise naming the file."""
@@ -268,6 +272,7 @@ class WorldModel:
         quads.append(Quad(ROBOT_FRAME, RDFS_LABEL, Literal("robot base frame"), graph))
         self.backend.drop_graph(graph)
         self.backend.insert(quads)
+        self._chains = {k: v for k, v in self._chains.items() if k[0] != plant}
 
     # --- prior knowledge ----------------------------------------------------------------
 
@@ -324,6 +329,12 @@ class WorldModel:
 
     def frame_graph(self, plant: str, obj: NamedNode) -> FrameGraph:
         """The connections that place ``obj`` (found by a property-path query), as a graph."""
+        key = (plant, obj.value)
+        if key not in self._chains:
+            self._chains[key] = self._query_frame_graph(plant, obj)
+        return self._chains[key]
+
+    def _query_frame_graph(self, plant: str, obj: NamedNode) -> FrameGraph:
         rows = self.select("select_connection_chain", {"object": obj},
                            default_graph=[prior_graph(plant), localisation_graph(plant)])
         plain = [{k: (v.value if not isinstance(v, ox.Triple) else str(v)) for k, v in r.items()}
@@ -336,9 +347,17 @@ class WorldModel:
 
     def to_plant_frame(self, plant: str, point: Sequence[float]) -> XYZ:
         """A robot-frame point expressed in the plant frame (origin at the stem base)."""
+        return self.to_plant_frame_many(plant, [point])[0]
+
+    def to_plant_frame_many(self, plant: str, points: Sequence[Sequence[float]]) -> list[XYZ]:
+        """Robot-frame points expressed in the plant frame, with one chain query for all."""
         frame = self._frame(plant)
-        p = self.frame_graph(plant, frame).inverse_transform(point, frame.value, ROBOT_FRAME.value)
-        return float(p[0]), float(p[1]), float(p[2])
+        graph = self.frame_graph(plant, frame)
+        out = []
+        for point in points:
+            p = graph.inverse_transform(point, frame.value, ROBOT_FRAME.value)
+            out.append((float(p[0]), float(p[1]), float(p[2])))
+        return out
 
     def to_robot_frame(self, plant: str, point: Sequence[float]) -> XYZ:
         """A plant-frame point expressed in the robot base frame."""

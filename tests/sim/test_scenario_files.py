@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -53,7 +54,7 @@ def test_situation_1_trusses_hang_where_the_scenario_says():
         e = s.episode(index)
         heights = [t.height for t in e.trusses]
         assert 0.30 <= heights[0] <= 0.42
-        assert all(0.19 <= b - a <= 0.27 for a, b in zip(heights, heights[1:], strict=False))
+        assert all(0.19 <= b - a <= 0.27 for a, b in itertools.pairwise(heights))
         assert e.leaves == ()
         for truss in e.trusses:
             # Centre 8 cm from the stem axis, on the robot's side within +-0.6 rad.
@@ -106,7 +107,7 @@ def test_situation_3_adds_a_truss_of_another_plant_to_the_ground_truth():
         middle = scenario("3.2").episode(index)
         heights = sorted(t.height for t in middle.trusses[:3])
         extra = middle.trusses[-1].height
-        assert any(a < extra < b for a, b in zip(heights, heights[1:], strict=False))
+        assert any(a < extra < b for a, b in itertools.pairwise(heights))
 
 
 def test_situation_4_has_four_trusses_and_one_leaf():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pytest
@@ -33,7 +34,7 @@ def test_the_scan_covers_the_region_with_few_horizontal_viewpoints_on_the_robot_
     heights = [position[2] for position, _ in views]
     assert heights == sorted(heights)
     assert heights[0] - seen <= config.z_low and heights[-1] + seen >= config.z_high
-    assert all(b - a <= 2 * seen for a, b in zip(heights, heights[1:], strict=False))
+    assert all(b - a <= 2 * seen for a, b in itertools.pairwise(heights))
     for position, target in views:
         assert position[2] == target[2]  # aimed horizontally
         assert math.dist(position[:2], STEM) == pytest.approx(config.standoff)
