@@ -10,7 +10,6 @@ derived from and to the family it revises).
 from __future__ import annotations
 
 import logging
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -94,9 +93,9 @@ class Associator:
         detections = self.wm.detections(task)
         if not detections:
             return [], []
-        local = self.wm.to_plant_frame_many(self.plant, [d.position for d in detections])
-        facts = [fact("detection", d.iri.value, mm(z), mm(math.hypot(x, y)))
-                 for d, (x, y, z) in zip(detections, local, strict=True)]
+        local = self.wm.stem_coordinates(self.plant, [d.position for d in detections])
+        facts = [fact("detection", d.iri.value, mm(z), mm(r))
+                 for d, (z, r) in zip(detections, local, strict=True)]
         return facts, [d.iri for d in detections]
 
     def evidence_facts(self, task: NamedNode) -> list[clingo.Symbol]:

@@ -91,6 +91,33 @@ class _Decision:
         return atoms(self.atoms, name, arity)
 
 
+def _stem_axis(wm: WorldModel, plant: str) -> tuple[float, float]:
+    x, y, _ = wm.stem_point(plant, 0.0)
+    return x, y
+
+
+def scan_request(wm: WorldModel, plant: str, skill: SkillDescription) -> SkillRequest:
+    """A region scan over the ROI from the lowest predicted truss to the highest predicted
+    leaf-removal level (both from queries), along the stem."""
+    trusses = wm.trusses(plant)
+    deck = wm.leaf_deck(plant)
+    low = wm.stem_point(plant, min(t.z_min for t in trusses))[2]
+    high = wm.stem_point(plant, deck.z_max)[2]
+    return SkillRequest(skill, plant, _stem_axis(wm, plant), low, high)
+
+
+def look_request(
+    wm: WorldModel, plant: str, skill: SkillDescription, truss: NamedNode,
+    looked: tuple[float, float], hypothesis: NamedNode | None = None,
+) -> SkillRequest:
+    """A targeted look at ``truss``, predicted at heights ``looked`` (plant frame) on the stem."""
+    centre = wm.stem_point(plant, sum(looked) / 2.0)
+    z_low = wm.stem_point(plant, looked[0])[2]
+    z_high = wm.stem_point(plant, looked[1])[2]
+    return SkillRequest(skill, plant, _stem_axis(wm, plant), z_low, z_high, centre, hypothesis,
+                        truss, looked)
+
+
 class QueryMachine:
     """Runs a task on one plant until it is done or no skill is left.
 
@@ -246,16 +273,9 @@ class QueryMachine:
 
     def _next_request(self, d: _Decision) -> SkillRequest | None:
         """Configure the first planned skill from queries (region scan first, lowest truss next)."""
-        stem = self.wm.to_robot_frame(self.plant, (0.0, 0.0, 0.0))
-        axis = (stem[0], stem[1])
         scans = d.get("plan", 1)
         if scans:
-            skill = self._skill(str(scans[0][0]))
-            trusses = self.wm.trusses(self.plant)
-            deck = self.wm.leaf_deck(self.plant)
-            low = self.wm.to_robot_frame(self.plant, (0.0, 0.0, min(t.z_min for t in trusses)))[2]
-            high = self.wm.to_robot_frame(self.plant, (0.0, 0.0, deck.z_max))[2]
-            return SkillRequest(skill, self.plant, axis, low, high)
+            return scan_request(self.wm, self.plant, self._skill(str(scans[0][0])))
         looks = d.get("plan", 3)
         if not looks:
             return None
@@ -263,12 +283,8 @@ class QueryMachine:
         targets = {(str(h), str(t)): (int(lo), int(hi)) for h, t, lo, hi in d.get("target", 4)}
         s, h, t = min(looks, key=lambda p: (ranks.get(str(p[2]), 0), str(p[1])))
         lo, hi = targets[(str(h), str(t))]
-        looked = (lo / 1000.0, hi / 1000.0)
-        centre = self.wm.to_robot_frame(self.plant, (0.0, 0.0, sum(looked) / 2.0))
-        z_low = self.wm.to_robot_frame(self.plant, (0.0, 0.0, looked[0]))[2]
-        z_high = self.wm.to_robot_frame(self.plant, (0.0, 0.0, looked[1]))[2]
-        return SkillRequest(self._skill(str(s)), self.plant, axis, z_low, z_high, centre,
-                            NamedNode(str(h)), NamedNode(str(t)), looked)
+        return look_request(self.wm, self.plant, self._skill(str(s)), NamedNode(str(t)),
+                            (lo / 1000.0, hi / 1000.0), NamedNode(str(h)))
 
     def _execute(self, task: NamedNode, request: SkillRequest, outcome: TaskOutcome) -> int:
         """Run the executor named by the skill description; write what it saw. Returns the

@@ -359,6 +359,28 @@ class WorldModel:
             out.append((float(p[0]), float(p[1]), float(p[2])))
         return out
 
+    def stem_point(self, plant: str, height: float) -> XYZ:
+        """The robot-frame point on the stem axis ``height`` above the stem base."""
+        stem, frame = self.stem(plant), self._frame(plant)
+        graph = self.frame_graph(plant, stem)
+        origin = graph.pose(stem.value, ROBOT_FRAME.value)[1]
+        axes = graph.pose(frame.value, ROBOT_FRAME.value)[0]
+        p = origin + axes @ [0.0, 0.0, float(height)]
+        return float(p[0]), float(p[1]), float(p[2])
+
+    def stem_coordinates(self, plant: str, points: Sequence[Sequence[float]]
+                         ) -> list[tuple[float, float]]:
+        """Robot-frame points as (height above the stem base, distance from the stem axis)."""
+        stem, frame = self.stem(plant), self._frame(plant)
+        graph = self.frame_graph(plant, stem)
+        rotation, origin = graph.pose(frame.value, ROBOT_FRAME.value)
+        base = rotation.T @ (graph.pose(stem.value, ROBOT_FRAME.value)[1] - origin)
+        out = []
+        for point in points:
+            local = graph.inverse_transform(point, frame.value, ROBOT_FRAME.value) - base
+            out.append((float(local[2]), float(math.hypot(local[0], local[1]))))
+        return out
+
     def to_robot_frame(self, plant: str, point: Sequence[float]) -> XYZ:
         """A plant-frame point expressed in the robot base frame."""
         frame = self._frame(plant)
