@@ -14,7 +14,7 @@ import json
 import sys
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -73,6 +73,11 @@ class SimulatedSkills:
         start = time.perf_counter()
         skill.configure(config)
         result = skill.execute(self.rig)
+        if isinstance(skill, LookAroundSkill):
+            # a targeted look reports the truss it looked for: trusses at the edge of its views
+            # are seen partly, from the side, and their centroids are biased
+            result = replace(result, detections=tuple(
+                d for d in result.detections if skill.in_region(d)))
         self.seconds += time.perf_counter() - start
         self.results.append(result)
         n = len(self.results)

@@ -1,0 +1,110 @@
+"""Whole episodes in the simulator (small images): status, report schema, determinism."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import jsonschema
+import pytest
+from pyoxigraph import NamedNode
+
+from reasoner.episode import format_report, run_episode
+from reasoner.resources import scenarios_dir
+from reasoner.vocabulary import GROUND_TRUTH_GRAPH
+from reasoner.world_model import WorldModel
+from tests.conftest import DATA
+
+WIDTH = 160
+POSITION = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
+REPORT_SCHEMA: dict[str, Any] = {   # DESIGN §7; extra keys are allowed
+    "type": "object",
+    "required": ["scenario", "episode", "seed", "status", "viewpoints", "skills", "detections",
+                 "hypotheses", "conclusion", "evaluation"],
+    "properties": {
+        "scenario": {"type": "string"}, "episode": {"type": "integer"}, "seed": {"type": "integer"},
+        "status": {"enum": ["done", "undetermined"]},
+        "viewpoints": {"type": "integer", "minimum": 0},
+        "skills": {"type": "array", "items": {
+            "type": "object", "required": ["skill", "viewpoints", "events"],
+            "properties": {"skill": {"enum": ["A", "B"]}, "viewpoints": {"type": "integer"},
+                           "events": {"type": "array", "items": {"enum": [
+                               "completed", "unreachable_viewpoint", "nothing_seen", "found"]}},
+                           "truss": {"type": "string"}, "hypothesis": {"type": "string"}}}},
+        "detections": {"type": "array", "items": {
+            "type": "object", "required": ["id", "position"],
+            "properties": {"id": {"type": "string"}, "position": POSITION}}},
+        "hypotheses": {"type": "array", "items": {
+            "type": "object", "required": ["id", "state", "associations"],
+            "properties": {"id": {"type": "string"},
+                           "state": {"enum": ["open", "refuted", "confirmed"]},
+                           "associations": {"type": "object",
+                                            "additionalProperties": {"type": "string"}}}}},
+        "conclusion": {"oneOf": [{"type": "null"}, {
+            "type": "object", "required": ["hypothesis", "trusses"],
+            "properties": {"hypothesis": {"type": "string"},
+                           "trusses": {"type": "object", "additionalProperties": POSITION}}}]},
+        "evaluation": {"type": "object", "required": ["precision", "recall", "outcome"],
+                       "properties": {"precision": {"type": "number"}, "recall": {"type": "number"},
+                                      "outcome": {"enum": ["true", "undetermined", "false"]}}},
+    },
+}
+
+
+def _run(name: str, episode: int = 0, **kw: Any) -> dict[str, Any]:
+    return run_episode(scenarios_dir() / f"situation_{name}.toml", episode, width=WIDTH, **kw)
+
+
+@pytest.mark.parametrize(("situation", "episode"), [("1", 0), ("2_1", 0), ("3_2", 0), ("4", 0)])
+def test_an_episode_of_each_kind_of_situation_concludes_correctly(situation: str, episode: int) -> None:
+    report = _run(situation, episode)
+    jsonschema.validate(report, REPORT_SCHEMA)
+    assert report["status"] == "done", format_report(report)
+    assert report["evaluation"]["outcome"] == "true", format_report(report)
+    assert report["conclusion"]["hypothesis"] in {h["id"] for h in report["hypotheses"]
+                                                  if h["state"] == "confirmed"}
+    assert report["viewpoints"] == sum(s["viewpoints"] for s in report["skills"])
+
+
+def test_hidden_lowest_truss_is_noticed_and_found_by_skill_b() -> None:
+    report = _run("2_1")
+    assert [s["skill"] for s in report["skills"]] == ["A", "B"]
+    assert report["skills"][1]["truss"].endswith("/truss1")
+    assert "found" in report["skills"][1]["events"]
+    assert report["after_skill_a"]["recall"] < 1.0 <= report["evaluation"]["recall"]
+    assert len(report["conclusion"]["trusses"]) == 3
+
+
+def test_a_four_truss_plant_concludes_four_trusses_with_no_code_change() -> None:
+    report = _run("4")
+    assert report["plant"] == "four_truss"
+    assert sorted(t.rsplit("/", 1)[-1] for t in report["conclusion"]["trusses"]) == [
+        "truss1", "truss2", "truss3", "truss4"]
+
+
+def test_skill_b_out_of_reach_ends_undetermined_not_in_an_exception() -> None:
+    report = run_episode(DATA / "skill_b_out_of_reach.toml", width=WIDTH)
+    jsonschema.validate(report, REPORT_SCHEMA)
+    assert report["status"] == "undetermined" and report["conclusion"] is None
+    assert "unreachable_viewpoint" in report["skills"][-1]["events"]
+    assert report["evaluation"]["outcome"] == "undetermined"
+
+
+def _stable(report: dict[str, Any]) -> dict[str, Any]:
+    task = report["task"]
+    text = repr({k: v for k, v in report.items() if k not in ("task", "seconds")})
+    return {"text": text.replace(task, "TASK")}
+
+
+def test_the_same_seed_gives_the_same_episode() -> None:
+    assert _stable(_run("2_1", seed=7)) == _stable(_run("2_1", seed=7))
+
+
+def test_with_a_store_the_episode_stays_queryable(tmp_path: Any) -> None:
+    store = tmp_path / "wm"
+    report = _run("2_1", store=str(store))
+    with WorldModel(path=store) as wm:
+        assert [d.iri.value for d in wm.detections(NamedNode(report["task"]))] == [
+            d["id"] for d in report["detections"]]
+        concluded = wm.conclusion(NamedNode(report["task"]))
+        assert concluded is not None and concluded[0].value == report["conclusion"]["hypothesis"]
+        assert wm.has_graph(GROUND_TRUTH_GRAPH)
