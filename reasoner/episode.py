@@ -199,12 +199,15 @@ def build_report(wm: WorldModel, setup: EpisodeSetup, result: TaskOutcome) -> Re
                for a in result.associations for h, r in zip(a.hypotheses, a.records, strict=True)}
     infos = wm.hypotheses(task)
     latest = max((h.family_sequence for h in infos), default=0)
-    hypotheses = []
+    hypotheses: list[dict[str, Any]] = []
+    open_hypotheses: list[dict[str, str]] = []
     for h in infos:
         if h.family_sequence == latest or h.state == "refuted":
             assoc = records.get(h.iri.value, {})
             hypotheses.append({"id": h.iri.value, "state": h.state, "associations": dict(assoc)})
-    conclusion = None
+            if h.state == "open" and assoc:
+                open_hypotheses.append(dict(assoc))
+    conclusion: dict[str, Any] | None = None
     concluded = wm.conclusion(task) if result.status == "done" else None
     if concluded is not None:
         hypothesis, anchors = concluded
@@ -223,9 +226,7 @@ def build_report(wm: WorldModel, setup: EpisodeSetup, result: TaskOutcome) -> Re
     }
     truth = setup.episode.ground_truth()
     score = score_detections([d.position for d in detections], truth)
-    open_hypotheses = [h["associations"] for h in hypotheses
-                       if h["state"] == "open" and h["associations"]]
-    concluded_assoc = records.get(conclusion["hypothesis"], {}) if conclusion else None
+    concluded_assoc = records.get(str(conclusion["hypothesis"]), {}) if conclusion else None
     report["evaluation"] = {
         "precision": round(score.precision, 4), "recall": round(score.recall, 4),
         "outcome": outcome(result.status, concluded_assoc, open_hypotheses, positions, truth,
