@@ -33,7 +33,7 @@ from sim.camera import CameraModel
 from sim.episode import Episode
 from sim.rig import Rig, RigConfig
 from sim.scenario import Scenario, check_against_model, find_scenario, load_scenario
-from sim.scoring import local_name, outcome, score_detections
+from sim.scoring import DetectionScore, local_name, outcome, score_detections
 from skills.base import RGBDImage, Skill, SkillResult
 from skills.look_around import LookAroundConfig, LookAroundSkill
 from skills.scan import ScanConfig, ScanSkill
@@ -231,18 +231,23 @@ def build_report(wm: WorldModel, setup: EpisodeSetup, result: TaskOutcome) -> Re
         "precision": round(score.precision, 4), "recall": round(score.recall, 4),
         "outcome": outcome(result.status, concluded_assoc, open_hypotheses, positions, truth,
                            name_of=local_name),
+        **_counts(score),
     }
     # the state after Skill A, from the same episode (issue: Table I's Skill A rows)
     first = executions[0].iri if executions else None
     scan_detections = [d.position for d in detections if d.execution == first]
     after_a = score_detections(scan_detections, truth)
     report["after_skill_a"] = {"viewpoints": executions[0].reached if executions else 0,
-                               "detections": len(scan_detections),
                                "precision": round(after_a.precision, 4),
-                               "recall": round(after_a.recall, 4)}
+                               "recall": round(after_a.recall, 4), **_counts(after_a)}
     report["ground_truth"] = [{"truss": name, "position": [round(v, 4) for v in xyz]}
                               for name, xyz in truth]
     return report
+
+
+def _counts(score: DetectionScore) -> dict[str, int]:
+    return {"correct_detections": score.correct_detections, "detections": score.detections,
+            "detected_trusses": score.detected_trusses, "trusses": score.trusses}
 
 
 # --- readable output -------------------------------------------------------------------------

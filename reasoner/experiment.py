@@ -1,0 +1,273 @@
+"""Reproducing the paper's experiments: Table I and Fig. 9 (``hypograph experiment``).
+
+The shipped scenarios run with their numbers of tests (60, then 20 each) across worker
+processes. Every episode's report is appended to ``episodes.jsonl`` as it finishes, so an
+interrupted run resumes where it stopped and every figure can be recomputed from that file. The
+Skill-A-only rows come from the same episodes (the state after the first region scan). A failed
+episode is recorded with its error and counted, never dropped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+from collections.abc import Iterable, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from reasoner.errors import HypographError, InputError
+from sim.scenario import load_scenario, shipped_scenarios
+
+Report = dict[str, Any]
+PAPER_TABLE = Path(__file__).resolve().parent.parent / "sim" / "data" / "paper_table1.csv"
+OUTCOMES = ("true", "undetermined", "false", "error")
+
+
+def run_one(path: str, episode: int, width: int) -> Report:
+    """Run one episode in a worker; an exception becomes an error record."""
+    from reasoner.episode import run_episode
+
+    try:
+        return run_episode(path, episode, width=width)
+    except Exception as error:  # recorded and counted, never silently dropped
+        scenario = load_scenario(path)
+        return {"scenario": scenario.name, "episode": episode, "error": f"{type(error).__name__}: {error}"}
+
+
+def read_episodes(path: Path) -> dict[tuple[str, int], Report]:
+    """The reports in ``episodes.jsonl`` by (scenario, episode); the last line of a key wins."""
+    done: dict[tuple[str, int], Report] = {}
+    if not path.exists():
+        return done
+    for number, line in enumerate(path.read_text().splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            report = json.loads(line)
+            done[(str(report["scenario"]), int(report["episode"]))] = report
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError):
+            print(f"hypograph: warning: {path}:{number} is not a report; ignored", file=sys.stderr)
+    return done
+
+
+@dataclass
+class Row:
+    """One situation's line of Table I."""
+
+    situation: str
+    tests: int
+    failed: int
+    precision_a: float
+    precision_ab: float
+    recall_a: float
+    recall_ab: float
+    viewpoints_mean: float
+    viewpoints_std: float
+    outcomes: dict[str, int]
+    seconds_mean: float
+
+
+def _ratio(num: int, den: int) -> float:
+    return 100.0 * num / den if den else 100.0
+
+
+def summarise(situation: str, reports: Sequence[Report]) -> Row:
+    """Pool the detections of all episodes (as the paper's percentages do) into one row."""
+    ok = [r for r in reports if "error" not in r]
+    a = [r["after_skill_a"] for r in ok]
+    ab = [r["evaluation"] for r in ok]
+    views = [float(r["viewpoints"]) for r in ok]
+    mean = sum(views) / len(views) if views else math.nan
+    std = math.sqrt(sum((v - mean) ** 2 for v in views) / (len(views) - 1)) if len(views) > 1 else 0.0
+    outcomes = {k: 0 for k in OUTCOMES}
+    for r in reports:
+        outcomes["error" if "error" in r else r["evaluation"]["outcome"]] += 1
+    return Row(
+        situation=situation, tests=len(reports), failed=len(reports) - len(ok),
+        precision_a=_ratio(sum(x["correct_detections"] for x in a), sum(x["detections"] for x in a)),
+        precision_ab=_ratio(sum(x["correct_detections"] for x in ab), sum(x["detections"] for x in ab)),
+        recall_a=_ratio(sum(x["detected_trusses"] for x in a), sum(x["trusses"] for x in a)),
+        recall_ab=_ratio(sum(x["detected_trusses"] for x in ab), sum(x["trusses"] for x in ab)),
+        viewpoints_mean=mean, viewpoints_std=std, outcomes=outcomes,
+        seconds_mean=sum(r["seconds"]["total"] for r in ok) / len(ok) if ok else math.nan,
+    )
+
+
+def paper_rows() -> dict[str, dict[str, float]]:
+    """The paper's Table I, by situation."""
+    lines = [line for line in PAPER_TABLE.read_text().splitlines() if not line.startswith("#")]
+    return {r["situation"]: {k: float(v) for k, v in r.items() if k != "situation"}
+            for r in csv.DictReader(lines)}
+
+
+def _fmt(value: float, digits: int = 0) -> str:
+    return "—" if math.isnan(value) else f"{value:.{digits}f}"
+
+
+def table_markdown(rows: Sequence[Row]) -> str:
+    """Table I, ours beside the paper's (in brackets)."""
+    paper = paper_rows()
+    header = ["", *[r.situation for r in rows]]
+
+    def line(label: str, ours: Iterable[str]) -> str:
+        return "| " + " | ".join([label, *ours]) + " |"
+
+    def with_paper(r: Row, value: float, key: str, digits: int = 0) -> str:
+        theirs = paper.get(r.situation, {}).get(key)
+        return _fmt(value, digits) + (f" ({_fmt(theirs, digits)})" if theirs is not None else "")
+
+    out = [line("Situation", header[1:]), "|" + "---|" * len(header),
+           line("Nr. of tests", [str(r.tests) + (f" ({r.failed} failed)" if r.failed else "")
+                                 for r in rows]),
+           line("**Precision** Skill A", [with_paper(r, r.precision_a, "precision_a") for r in rows]),
+           line("Skill A&B", [with_paper(r, r.precision_ab, "precision_ab") for r in rows]),
+           line("Gain", [with_paper(r, r.precision_ab - r.precision_a, "precision_gain") for r in rows]),
+           line("**Recall** Skill A", [with_paper(r, r.recall_a, "recall_a") for r in rows]),
+           line("Skill A&B", [with_paper(r, r.recall_ab, "recall_ab") for r in rows]),
+           line("Gain", [with_paper(r, r.recall_ab - r.recall_a, "recall_gain") for r in rows]),
+           line("**Viewpoints** mean", [with_paper(r, r.viewpoints_mean, "viewpoints_mean", 1)
+                                        for r in rows]),
+           line("std", [with_paper(r, r.viewpoints_std, "viewpoints_std", 1) for r in rows]),
+           line("**Outcome** true", [str(r.outcomes["true"]) for r in rows]),
+           line("undetermined", [str(r.outcomes["undetermined"]) for r in rows]),
+           line("false", [str(r.outcomes["false"] + r.outcomes["error"]) for r in rows])]
+    return "\n".join(out) + "\n\nOurs first, the paper's Table I in brackets (percentages; " \
+        "situation 4 is qualitative in the paper).\n"
+
+
+def write_outputs(out: Path, rows: Sequence[Row]) -> None:
+    """table1.md/.csv, outcomes.csv/.png and viewpoints.png."""
+    (out / "table1.md").write_text(table_markdown(rows))
+    with (out / "table1.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["situation", "tests", "failed", "precision_a", "precision_ab", "precision_gain",
+                    "recall_a", "recall_ab", "recall_gain", "viewpoints_mean", "viewpoints_std"])
+        for r in rows:
+            w.writerow([r.situation, r.tests, r.failed, f"{r.precision_a:.1f}", f"{r.precision_ab:.1f}",
+                        f"{r.precision_ab - r.precision_a:.1f}", f"{r.recall_a:.1f}",
+                        f"{r.recall_ab:.1f}", f"{r.recall_ab - r.recall_a:.1f}",
+                        f"{r.viewpoints_mean:.2f}", f"{r.viewpoints_std:.2f}"])
+    with (out / "outcomes.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["situation", *OUTCOMES])
+        for r in rows:
+            w.writerow([r.situation, *(r.outcomes[k] for k in OUTCOMES)])
+    _plots(out, rows)
+
+
+def _plots(out: Path, rows: Sequence[Row]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [r.situation for r in rows]
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    bottom = [0.0] * len(rows)
+    colours = {"true": "#4c9a2a", "undetermined": "#e0a526", "false": "#c0392b", "error": "#555555"}
+    for kind in OUTCOMES:
+        share = [100.0 * r.outcomes[kind] / r.tests if r.tests else 0.0 for r in rows]
+        if kind == "error" and not any(share):
+            continue
+        ax.bar(names, share, bottom=bottom, label=kind, color=colours[kind])
+        bottom = [b + s for b, s in zip(bottom, share, strict=True)]
+    ax.set_xlabel("situation")
+    ax.set_ylabel("share of tests (%)")
+    ax.set_title("Conclusion after task execution (cf. the paper's Fig. 9)")
+    ax.set_ylim(0, 100)
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "outcomes.png", dpi=120)
+    plt.close(fig)
+
+    paper = paper_rows()
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    x = list(range(len(rows)))
+    ax.bar([i - 0.2 for i in x], [r.viewpoints_mean for r in rows], width=0.4,
+           yerr=[r.viewpoints_std for r in rows], label="hypograph", color="#2e86c1", capsize=3)
+    ax.bar([i + 0.2 for i in x], [paper.get(n, {}).get("viewpoints_mean", math.nan) for n in names],
+           width=0.4, yerr=[paper.get(n, {}).get("viewpoints_std", 0.0) for n in names],
+           label="paper", color="#aab7b8", capsize=3)
+    ax.set_xticks(x, names)
+    ax.set_xlabel("situation")
+    ax.set_ylabel("viewpoints per test")
+    ax.set_title("Viewpoints per situation: mean and standard deviation")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "viewpoints.png", dpi=120)
+    plt.close(fig)
+
+
+def _select(situations: str | None) -> list[tuple[str, Path, int]]:
+    found = []
+    for path in shipped_scenarios():
+        scenario = load_scenario(path)
+        found.append((scenario.name, path, scenario.episodes))
+    if situations:
+        wanted = [s.strip() for s in situations.split(",") if s.strip()]
+        known = {name for name, _, _ in found}
+        unknown = [w for w in wanted if w not in known]
+        if unknown:
+            raise InputError(f"unknown situation(s) {', '.join(unknown)} (shipped: {', '.join(sorted(known))})")
+        found = [f for f in found if f[0] in wanted]
+    return found
+
+
+def run_experiment(
+    out: Path, *, situations: str | None = None, episodes: int | None = None, jobs: int = 2,
+    width: int = 320, progress: bool = True,
+) -> list[Row]:
+    """Run (or resume) the experiment into ``out`` and write its tables and figures."""
+    out.mkdir(parents=True, exist_ok=True)
+    log = out / "episodes.jsonl"
+    selected = _select(situations)
+    done = read_episodes(log)
+    todo = [(name, str(path), i) for name, path, n in selected for i in range(episodes or n)
+            if "error" in done.get((name, i), {"error": ""})]
+    start = time.perf_counter()
+    if todo:
+        with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool, log.open("a") as sink, tqdm(
+            total=len(todo), desc="episodes", unit="ep", disable=not progress, file=sys.stderr
+        ) as bar:
+            futures: dict[Future[Report], tuple[str, int]] = {
+                pool.submit(run_one, path, i, width): (name, i) for name, path, i in todo}
+            for future in as_completed(futures):
+                report = future.result()
+                sink.write(json.dumps(report) + "\n")
+                sink.flush()
+                done[(str(report["scenario"]), int(report["episode"]))] = report
+                bar.set_postfix_str(f"{report['scenario']}#{report['episode']}", refresh=False)
+                bar.update()
+    rows = [summarise(name, [done[(name, i)] for i in range(episodes or n) if (name, i) in done])
+            for name, _, n in selected]
+    write_outputs(out, rows)
+    (out / "run.json").write_text(json.dumps({
+        "episodes_run": len(todo), "seconds": round(time.perf_counter() - start, 1), "jobs": jobs,
+        "width": width}, indent=2))
+    return rows
+
+
+def cmd_experiment(args: argparse.Namespace) -> int:
+    """``hypograph experiment``."""
+    episodes = 3 if args.quick and args.episodes is None else args.episodes
+    width = 160 if args.quick and args.width == 320 else args.width
+    if episodes is not None and episodes < 1:
+        raise InputError("--episodes must be at least 1")
+    start = time.perf_counter()
+    try:
+        rows = run_experiment(Path(args.out), situations=args.situations, episodes=episodes,
+                              jobs=args.jobs, width=width)
+    except OSError as error:
+        raise HypographError(f"cannot write to {args.out}: {error}") from None
+    print(table_markdown(rows))
+    print(f"wrote {args.out}/episodes.jsonl, table1.md, table1.csv, outcomes.csv, outcomes.png, "
+          f"viewpoints.png in {time.perf_counter() - start:.0f} s")
+    return 0
