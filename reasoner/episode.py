@@ -34,7 +34,7 @@ from sim.episode import Episode
 from sim.rig import Rig, RigConfig
 from sim.scenario import Scenario, check_against_model, find_scenario, load_scenario
 from sim.scoring import DetectionScore, local_name, outcome, score_detections
-from skills.base import RGBDImage, Skill, SkillResult
+from skills.base import MoveResult, RGBDImage, Skill, SkillResult, Vec3
 from skills.look_around import LookAroundConfig, LookAroundSkill
 from skills.scan import ScanConfig, ScanSkill
 
@@ -54,6 +54,31 @@ def _record(skill: NamedNode, result: SkillResult) -> ExecutionRecord:
     )
 
 
+class _TimedRig:
+    """The rig, with the time spent moving the arm and rendering counted apart."""
+
+    def __init__(self, rig: Rig) -> None:
+        self.rig = rig
+        self.seconds = 0.0
+
+    def move_camera(self, position: Vec3, look_at: Vec3) -> MoveResult:
+        start = time.perf_counter()
+        try:
+            return self.rig.move_camera(position, look_at)
+        finally:
+            self.seconds += time.perf_counter() - start
+
+    def capture(self) -> RGBDImage:
+        start = time.perf_counter()
+        try:
+            return self.rig.capture()
+        finally:
+            self.seconds += time.perf_counter() - start
+
+    def fov(self) -> tuple[float, float]:
+        return self.rig.fov()
+
+
 class SimulatedSkills:
     """Skill executors that run Skills A and B on the pybullet rig.
 
@@ -64,6 +89,7 @@ class SimulatedSkills:
 
     def __init__(self, rig: Rig, *, keep_images: bool = False) -> None:
         self.rig = rig
+        self.timed = _TimedRig(rig)
         self.keep_images = keep_images
         self.images: list[tuple[str, RGBDImage]] = []
         self.results: list[SkillResult] = []
@@ -72,7 +98,7 @@ class SimulatedSkills:
     def _run(self, skill: Skill[Any], config: Any, request: SkillRequest) -> ExecutionRecord:
         start = time.perf_counter()
         skill.configure(config)
-        result = skill.execute(self.rig)
+        result = skill.execute(self.timed)
         if isinstance(skill, LookAroundSkill):
             # a targeted look reports the truss it looked for: trusses at the edge of its views
             # are seen partly, from the side, and their centroids are biased
@@ -153,6 +179,8 @@ def run_episode(
         report["seconds"] = {
             "total": round(time.perf_counter() - start, 3),
             "skills": round(skills.seconds, 3),
+            "simulation": round(skills.timed.seconds, 3),
+            "perception": round(skills.seconds - skills.timed.seconds, 3),
             "queries": round(result.timing.queries, 4),
             "rules": round(result.timing.rules, 4),
             "association": round(result.timing.association, 4),
