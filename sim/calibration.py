@@ -15,6 +15,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import statistics
 import sys
@@ -101,13 +102,17 @@ def scan_config(prior: str, episode: Episode, fov: tuple[float, float]) -> ScanC
     The region of interest runs from the lowest predicted truss to the highest predicted
     leaf-removal level (plant-frame heights, shifted by the stem base z = 0 to the robot frame).
     """
+    z_low, z_high = _model_roi(prior)
+    return ScanConfig(stem_axis=episode.stem_position, z_low=z_low, z_high=z_high, fov=fov)
+
+
+@functools.cache
+def _model_roi(prior: str) -> tuple[float, float]:
     from reasoner.world_model import WorldModel
 
     with WorldModel() as wm:
         plant = wm.load_plant(prior)
-        z_low = min(t.z_min for t in wm.trusses(plant))
-        z_high = wm.leaf_deck(plant).z_max
-    return ScanConfig(stem_axis=episode.stem_position, z_low=z_low, z_high=z_high, fov=fov)
+        return min(t.z_min for t in wm.trusses(plant)), wm.leaf_deck(plant).z_max
 
 
 def calibrate(scenario: Scenario, episodes: int, rig: Rig) -> SituationResult:

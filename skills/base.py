@@ -160,9 +160,13 @@ class SkillResult:
 
     Attributes:
         skill: the skill's name ("A" for the scan, "B" for the look-around).
-        viewpoints: every viewpoint tried, in order, reached or not.
+        viewpoints: every viewpoint tried, in order, reached or not (including the height
+            alternatives Skill B tries before it gives an azimuth up); count the reached ones
+            with :attr:`reached_viewpoints`.
         detections: the truss detections of this execution (its own images only).
-        events: :class:`Event` values; ``completed`` last if the skill ran to the end.
+        events: :class:`Event` values: one ``unreachable_viewpoint`` per planned view given
+            up, then Skill B's ``found`` or ``nothing_seen`` (only if a viewpoint was
+            reached), then ``completed``.
         covered_z: robot-frame height band ``(lo, hi)`` that the reached viewpoints observed
             near the stem (conservative); the widest contiguous band if there were gaps;
             ``None`` if no viewpoint was reached.
@@ -216,7 +220,8 @@ class PlannedView:
     candidates: tuple[tuple[Vec3, Vec3], ...]
     """``(position, look_at)`` pairs; the first reachable one is imaged."""
     observes: tuple[float, float]
-    """Horizontal distance (m) to the stem axis and the camera's vertical half-FOV (rad)."""
+    """Distance (m) in front of the camera at which its covered height band is computed
+    (conservatively: the near side of where trusses hang), and its vertical half-FOV (rad)."""
 
 
 class Skill(ABC, Generic[ConfigT]):
@@ -255,8 +260,8 @@ class Skill(ABC, Generic[ConfigT]):
         Raises:
             SkillError: if the configuration is impossible (e.g. a non-finite value).
         """
-        self._config = config
-        self._plan = self.plan(config)
+        plan = self.plan(config)
+        self._config, self._plan = config, plan
 
     @abstractmethod
     def plan(self, config: ConfigT) -> list[PlannedView]:
