@@ -28,7 +28,7 @@
 % Semantics
 %   - D is a candidate for T if Z is in abs_range(T) +- Tol and, if T has one, R is in
 %     radial_range(T) +- Tol.
-%   - If D1 is Ti and D2 is Tj, Ti below Tj, then z(D2) - z(D1) lies in gap(Ti, Tj) +- Tol (the
+%   - If D1 is Ti and D2 is Tj, Ti below Tj, then z(D2) - z(D1) lies in gap(Ti, Tj) +- 2 Tol (the
 %     sums of the spacings from Ti to Tj); ranks without a chain of spacings between them only
 %     keep their order (z(D2) - z(D1) >= -Tol).
 %   - The predicted range of a missing truss T under a matching is the one prediction.lp computes:
@@ -66,12 +66,13 @@ cand(D, T) :- detection(D, Z, _), span(T, Lo, Hi), Lo <= Z, Z <= Hi, not off_axi
 
 % D1 as T1 and D2 as T2 (T1 below T2) cannot hold together: their heights break the relation,
 % or, for trusses without a chain of spacings between them, their order.
+% Both heights are measured, each within Tol, so their difference gets Tol once more than reach/4.
 conflict(D1, T1, D2, T2) :-
     cand(D1, T1), reach(T1, T2, Lo, _), linked(T1, T2), cand(D2, T2), D1 != D2,
-    detection(D1, Z1, _), detection(D2, Z2, _), Z2 - Z1 < Lo.
+    detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < Lo - Tol.
 conflict(D1, T1, D2, T2) :-
     cand(D1, T1), reach(T1, T2, _, Hi), linked(T1, T2), cand(D2, T2), D1 != D2,
-    detection(D1, Z1, _), detection(D2, Z2, _), Z2 - Z1 > Hi.
+    detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 > Hi + Tol.
 unlinked(T1, T2) :- truss(T1, R1), truss(T2, R2), R1 < R2, not linked(T1, T2).
 conflict(D1, T1, D2, T2) :-
     unlinked(T1, T2), cand(D1, T1), cand(D2, T2), D1 != D2,

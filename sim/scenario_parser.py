@@ -184,7 +184,7 @@ class ScenarioParser:
     def integer(self, value: Any, where: str, key: str) -> int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise self.fail(where, f"key {key!r} must be an integer, not {value!r}")
-        return value
+        return int(value)
 
     def number(self, value: Any, where: str, key: str) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float):

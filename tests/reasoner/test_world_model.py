@@ -38,7 +38,7 @@ def test_model_trusses_come_lowest_first_with_their_ranges(wm: WorldModel) -> No
     trusses = wm.trusses(plant)
     assert [(t.name, t.rank) for t in trusses] == [("truss1", 1), ("truss2", 2), ("truss3", 3)]
     assert (trusses[0].z_min, trusses[0].z_max) == (0.30, 0.45)
-    assert trusses[0].radial_max == 0.14
+    assert trusses[0].radial_max == 0.12
     spacings = wm.spacings(plant)
     assert [(s.lower, s.upper) for s in spacings] == [(trusses[0].iri, trusses[1].iri),
                                                       (trusses[1].iri, trusses[2].iri)]
@@ -55,7 +55,7 @@ def test_predicted_truss_positions_in_the_robot_frame(wm: WorldModel) -> None:
     assert np.allclose(position.mean, [0.95, 0.10, 0.375])
     assert position.low[2] == pytest.approx(0.30) and position.high[2] == pytest.approx(0.45)
     # the truss may hang on any side: the radial range widens the horizontal box
-    assert position.high[0] - position.low[0] == pytest.approx(2 * 0.14 * (math.cos(0.3) + math.sin(0.3)))
+    assert position.high[0] - position.low[0] == pytest.approx(2 * 0.12 * (math.cos(0.3) + math.sin(0.3)))
 
 
 def test_points_move_between_robot_and_plant_frames(wm: WorldModel) -> None:
