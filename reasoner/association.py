@@ -61,41 +61,49 @@ class Associator:
         wm: the world model to read from and write to.
         plant: the plant whose model the detections are matched to.
         tolerance: measurement tolerance (m) that widens every range of the model.
+        tomato_tolerance: tomatoes a cluster may count beyond a truss's maximum (a tomato
+            tracked twice across viewpoints) before it is taken for two merged trusses.
         max_hypotheses: at most this many hypotheses per family; a warning names the bound
             when association stops there.
     """
 
     def __init__(
-        self, wm: WorldModel, plant: str, *, tolerance: float = 0.02, max_hypotheses: int = 32
+        self, wm: WorldModel, plant: str, *, tolerance: float = 0.02, max_hypotheses: int = 32,
+        tomato_tolerance: int = 2,
     ) -> None:
         if max_hypotheses < 1:
             raise ValueError("max_hypotheses must be at least 1")
         self.wm = wm
         self.plant = plant
         self.tolerance = tolerance
+        self.tomato_tolerance = tomato_tolerance
         self.max_hypotheses = max_hypotheses
 
     def model_facts(self) -> list[clingo.Symbol]:
-        """truss/2, abs_range/3, radial_range/3, spacing/4 and tolerance/1 from the plant model."""
-        facts = [fact("tolerance", mm(self.tolerance))]
+        """truss/2, abs_range/3, radial_range/3, tomato_range/3, spacing/4 and the tolerances."""
+        facts = [fact("tolerance", mm(self.tolerance)),
+                 fact("tomato_tolerance", self.tomato_tolerance)]
         for t in self.wm.trusses(self.plant):
             facts += [fact("truss", t.iri.value, t.rank),
                       fact("abs_range", t.iri.value, mm(t.z_min), mm(t.z_max))]
             if t.radial_max is not None:
                 facts.append(fact("radial_range", t.iri.value, mm(t.radial_min or 0.0),
                                   mm(t.radial_max)))
+            if t.tomatoes_max is not None:
+                facts.append(fact("tomato_range", t.iri.value, t.tomatoes_min or 1, t.tomatoes_max))
         facts += [fact("spacing", s.lower.value, s.upper.value, mm(s.z_min), mm(s.z_max))
                   for s in self.wm.spacings(self.plant)]
         return facts
 
     def detection_facts(self, task: NamedNode) -> tuple[list[clingo.Symbol], list[NamedNode]]:
-        """detection/3 (height above the stem base, distance from the stem axis) per detection."""
+        """detection/3 (height above the stem base, distance from the stem axis) and tomatoes/2."""
         detections = self.wm.detections(task)
         if not detections:
             return [], []
         local = self.wm.stem_coordinates(self.plant, [d.position for d in detections])
         facts = [fact("detection", d.iri.value, mm(z), mm(r))
                  for d, (z, r) in zip(detections, local, strict=True)]
+        facts += [fact("tomatoes", d.iri.value, d.tomatoes) for d in detections if d.tomatoes > 0]
         return facts, [d.iri for d in detections]
 
     def evidence_facts(self, task: NamedNode) -> list[clingo.Symbol]:

@@ -20,6 +20,8 @@ class ModelTruss:
     z_max: float
     radial_min: float | None = None
     radial_max: float | None = None
+    tomatoes_min: int | None = None
+    tomatoes_max: int | None = None
 
 
 @dataclass(frozen=True)

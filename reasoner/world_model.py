@@ -82,6 +82,11 @@ def _float(row: Row, key: str) -> float | None:
     return None if value is None else float(value.value)  # type: ignore[union-attr]
 
 
+def _int(row: Row, key: str) -> int | None:
+    value = _float(row, key)
+    return None if value is None else int(value)
+
+
 def _req_float(row: Row, key: str) -> float:
     value = _float(row, key)
     if value is None:
@@ -286,6 +291,7 @@ class WorldModel:
                 rank=int(r["rank"].value),  # type: ignore[union-attr]
                 z_min=_req_float(r, "zMin"), z_max=_req_float(r, "zMax"),
                 radial_min=_float(r, "radialMin"), radial_max=_float(r, "radialMax"),
+                tomatoes_min=_int(r, "tomatoesMin"), tomatoes_max=_int(r, "tomatoesMax"),
             )
             for r in rows
         ]

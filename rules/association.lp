@@ -19,6 +19,10 @@
 %                             axis (with none, the one matching leaves every truss missing).
 %   tolerance(Tol)            optional, default 0: measurement tolerance that widens every range.
 %   empty(E, Lo, Hi)          optional: a targeted look E saw no truss at heights [Lo, Hi].
+%   tomato_range(T, Lo, Hi)   optional: a truss T carries Lo..Hi tomatoes.
+%   tomatoes(D, N)            optional: detection D is a cluster of N tomatoes.
+%   tomato_tolerance(K)       optional, default 0: tomatoes a cluster may count beyond Hi
+%                             (a tomato tracked twice across viewpoints).
 %
 % Output
 %   assign(D, T)              detection D is model truss T.
@@ -27,7 +31,9 @@
 %
 % Semantics
 %   - D is a candidate for T if Z is in abs_range(T) +- Tol and, if T has one, R is in
-%     radial_range(T) +- Tol.
+%     radial_range(T) +- Tol, and, if both are known, D counts at most Hi + K tomatoes: a cluster
+%     with more is two trusses merged (only the upper bound is used: hidden tomatoes are missed,
+%     so a cluster may count fewer than a truss carries).
 %   - If D1 is Ti and D2 is Tj, Ti below Tj, then z(D2) - z(D1) lies in gap(Ti, Tj) +- 2 Tol (the
 %     sums of the spacings from Ti to Tj); ranks without a chain of spacings between them only
 %     keep their order (z(D2) - z(D1) >= -Tol).
@@ -48,6 +54,9 @@
 #defined radial_range/3.
 #defined detection/3.
 #defined empty/3.
+#defined tomato_range/3.
+#defined tomatoes/2.
+#defined tomato_tolerance/1.
 
 % --- Candidates (no choice involved: all of this is computed while grounding) ---------------
 
@@ -62,7 +71,11 @@ span(T, Lo, Hi) :- window(T, _, _),
 off_axis(D, T) :- detection(D, _, R), radial_range(T, Lo, _), tol(Tol), R < Lo - Tol.
 off_axis(D, T) :- detection(D, _, R), radial_range(T, _, Hi), tol(Tol), R > Hi + Tol.
 
-cand(D, T) :- detection(D, Z, _), span(T, Lo, Hi), Lo <= Z, Z <= Hi, not off_axis(D, T).
+ttol(K) :- K = #max { X : tomato_tolerance(X) ; 0 }.
+crowded(D, T) :- tomatoes(D, N), tomato_range(T, _, Hi), ttol(K), N > Hi + K.
+
+cand(D, T) :-
+    detection(D, Z, _), span(T, Lo, Hi), Lo <= Z, Z <= Hi, not off_axis(D, T), not crowded(D, T).
 
 % D1 as T1 and D2 as T2 (T1 below T2) cannot hold together: their heights break the relation,
 % or, for trusses without a chain of spacings between them, their order.

@@ -50,6 +50,15 @@ CASES = [
     ),
     pytest.param(
         "three_truss",
+        "tomato_range(truss1, 6, 10). tomato_range(truss2, 6, 10). tomato_range(truss3, 6, 10). "
+        "tomato_tolerance(2). detection(d1, 420, 80). tomatoes(d1, 16). "
+        "detection(d2, 625, 80). tomatoes(d2, 8). detection(d3, 890, 80). tomatoes(d3, 11).",
+        # 16 tomatoes are two trusses merged into one cluster; 11 is within the tolerance
+        {answer("assign(d2,truss2) assign(d3,truss3) outlier(d1)")},
+        id="cluster-with-more-tomatoes-than-a-truss-carries-is-an-outlier",
+    ),
+    pytest.param(
+        "three_truss",
         "detection(d1, 600, 80). detection(d2, 650, 80).",
         {
             answer("assign(d1,truss2) outlier(d2)"),
