@@ -249,6 +249,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="results", metavar="DIR")
     p.add_argument("--quick", action="store_true", help="3 episodes per situation, small images")
     p.add_argument("--width", type=int, default=320)
+    p.add_argument("--design-time-perception", action="store_true",
+                   help="perception as configured at design time (the paper's): do not split "
+                        "clusters by the model's tomatoes per truss")
     p.set_defaults(func=_lazy("reasoner.experiment", "cmd_experiment"))
     return parser
 

@@ -36,6 +36,7 @@ from sim.scenario import Scenario, check_against_model, find_scenario, load_scen
 from sim.scoring import DetectionScore, local_name, outcome, score_detections
 from skills.base import MoveResult, RGBDImage, Skill, SkillResult, Vec3
 from skills.look_around import LookAroundConfig, LookAroundSkill
+from skills.perception import TrussPerception
 from skills.scan import ScanConfig, ScanSkill
 
 DEFAULT_SCENARIO = "situation_2_1"
@@ -87,8 +88,11 @@ class SimulatedSkills:
         keep_images: keep every captured image (for ``--save-images``).
     """
 
-    def __init__(self, rig: Rig, *, keep_images: bool = False) -> None:
+    def __init__(self, rig: Rig, *, keep_images: bool = False, tomato_slack: int = 2,
+                 split_merged: bool = True) -> None:
         self.rig = rig
+        self.tomato_slack = tomato_slack
+        self.split_merged = split_merged
         self.timed = _TimedRig(rig)
         self.keep_images = keep_images
         self.images: list[tuple[str, RGBDImage]] = []
@@ -115,18 +119,28 @@ class SimulatedSkills:
             record.parameters["target"] = " ".join(f"{v:.3f}" for v in request.target)
         return record
 
+    def _perception(self, request: SkillRequest) -> TrussPerception:
+        """Perception configured from the world model: a cluster clearly beyond the tomatoes a
+        truss carries is split (the slack allows a tomato tracked twice)."""
+        if request.tomatoes is None or not self.split_merged:
+            return TrussPerception()
+        low, high = request.tomatoes
+        return TrussPerception(split_above=high + self.tomato_slack, typical=(low + high) / 2)
+
     def scan(self, request: SkillRequest) -> ExecutionRecord:
         """Skill A over the requested region of interest."""
         config = ScanConfig(stem_axis=request.stem_axis, z_low=request.z_low,
                             z_high=request.z_high, fov=self.rig.fov())
-        return self._run(ScanSkill(keep_images=self.keep_images), config, request)
+        skill = ScanSkill(self._perception(request), keep_images=self.keep_images)
+        return self._run(skill, config, request)
 
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
         """Skill B around the requested predicted truss position."""
         assert request.target is not None
         config = LookAroundConfig(stem_axis=request.stem_axis, target=request.target,
                                   z_low=request.z_low, z_high=request.z_high, fov=self.rig.fov())
-        return self._run(LookAroundSkill(keep_images=self.keep_images), config, request)
+        skill = LookAroundSkill(self._perception(request), keep_images=self.keep_images)
+        return self._run(skill, config, request)
 
     def executors(self) -> dict[str, Callable[[SkillRequest], ExecutionRecord]]:
         """The executors, by the executor names of the skill descriptions."""
@@ -163,15 +177,20 @@ def run_episode(
     scenario_file: str | Path = DEFAULT_SCENARIO, episode: int = 0, seed: int | None = None, *,
     store: str | None = None, endpoint: str | None = None, plant: str | None = None,
     gui: bool = False, width: int = 320, save_images: str | None = None,
-    on_step: Callable[[str], None] | None = None,
+    on_step: Callable[[str], None] | None = None, split_merged: bool = True,
 ) -> Report:
-    """Run one episode and return its report (the JSON object of DESIGN §7, plus extras)."""
+    """Run one episode and return its report (the JSON object of DESIGN §7, plus extras).
+
+    ``split_merged=False`` runs the perception as configured at design time (the paper's),
+    without splitting clusters that hold more tomatoes than the model's trusses carry.
+    """
     start = time.perf_counter()
     setup = setup_episode(scenario_file, episode, seed, store=store, endpoint=endpoint,
                           plant=plant)
     camera = CameraModel(width=width, height=width * 3 // 4)
     with setup.wm as wm, Rig(setup.episode, RigConfig(camera=camera, gui=gui)) as rig:
-        skills = SimulatedSkills(rig, keep_images=save_images is not None)
+        skills = SimulatedSkills(rig, keep_images=save_images is not None,
+                                 split_merged=split_merged)
         task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}")
         machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step)
         result = machine.run(task)
@@ -248,7 +267,8 @@ def build_report(wm: WorldModel, setup: EpisodeSetup, result: TaskOutcome) -> Re
         "status": result.status,
         "viewpoints": sum(e.reached for e in executions),
         "skills": skills,
-        "detections": [{"id": d.iri.value, "position": positions[d.iri.value]} for d in detections],
+        "detections": [{"id": d.iri.value, "position": positions[d.iri.value],
+                        "tomatoes": d.tomatoes} for d in detections],
         "hypotheses": hypotheses,
         "conclusion": conclusion,
     }

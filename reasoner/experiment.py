@@ -31,12 +31,12 @@ PAPER_TABLE = Path(__file__).resolve().parent.parent / "sim" / "data" / "paper_t
 OUTCOMES = ("true", "undetermined", "false", "error")
 
 
-def run_one(path: str, episode: int, width: int) -> Report:
+def run_one(path: str, episode: int, width: int, split_merged: bool = True) -> Report:
     """Run one episode in a worker; an exception becomes an error record."""
     from reasoner.episode import run_episode
 
     try:
-        return run_episode(path, episode, width=width)
+        return run_episode(path, episode, width=width, split_merged=split_merged)
     except Exception as error:  # recorded and counted, never silently dropped
         scenario = load_scenario(path)
         return {"scenario": scenario.name, "episode": episode, "error": f"{type(error).__name__}: {error}"}
@@ -223,7 +223,7 @@ def _select(situations: str | None) -> list[tuple[str, Path, int]]:
 
 def run_experiment(
     out: Path, *, situations: str | None = None, episodes: int | None = None, jobs: int = 2,
-    width: int = 320, progress: bool = True,
+    width: int = 320, progress: bool = True, split_merged: bool = True,
 ) -> list[Row]:
     """Run (or resume) the experiment into ``out`` and write its tables and figures."""
     out.mkdir(parents=True, exist_ok=True)
@@ -238,7 +238,8 @@ def run_experiment(
             total=len(todo), desc="episodes", unit="ep", disable=not progress, file=sys.stderr
         ) as bar:
             futures: dict[Future[Report], tuple[str, int]] = {
-                pool.submit(run_one, path, i, width): (name, i) for name, path, i in todo}
+                pool.submit(run_one, path, i, width, split_merged): (name, i)
+                for name, path, i in todo}
             for future in as_completed(futures):
                 report = future.result()
                 sink.write(json.dumps(report) + "\n")
@@ -251,7 +252,7 @@ def run_experiment(
     write_outputs(out, rows)
     (out / "run.json").write_text(json.dumps({
         "episodes_run": len(todo), "seconds": round(time.perf_counter() - start, 1), "jobs": jobs,
-        "width": width}, indent=2))
+        "width": width, "split_merged": split_merged}, indent=2))
     return rows
 
 
@@ -264,7 +265,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     try:
         rows = run_experiment(Path(args.out), situations=args.situations, episodes=episodes,
-                              jobs=args.jobs, width=width)
+                              jobs=args.jobs, width=width,
+                              split_merged=not args.design_time_perception)
     except OSError as error:
         raise HypographError(f"cannot write to {args.out}: {error}") from None
     print(table_markdown(rows))

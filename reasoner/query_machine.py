@@ -52,6 +52,7 @@ class SkillRequest:
     hypothesis: NamedNode | None = None
     truss: NamedNode | None = None
     looked: tuple[float, float] | None = None
+    tomatoes: tuple[int, int] | None = None
 
 
 SkillExecutor = Callable[[SkillRequest], ExecutionRecord]
@@ -91,9 +92,23 @@ class _Decision:
         return atoms(self.atoms, name, arity)
 
 
+def _same_size(a: int, b: int) -> bool:
+    """Whether clusters of ``a`` and ``b`` tomatoes can be the same truss seen twice (a cluster
+    of two merged trusses is not the same object as one of them seen alone)."""
+    return abs(a - b) <= max(3.0, 0.35 * max(a, b))
+
+
 def _stem_axis(wm: WorldModel, plant: str) -> tuple[float, float]:
     x, y, _ = wm.stem_point(plant, 0.0)
     return x, y
+
+
+def _tomatoes(wm: WorldModel, plant: str) -> tuple[int, int] | None:
+    """The fewest and most tomatoes a truss of the plant carries, if the model says."""
+    trusses = wm.trusses(plant)
+    if any(t.tomatoes_max is None for t in trusses):
+        return None
+    return min(t.tomatoes_min or 1 for t in trusses), max(t.tomatoes_max or 1 for t in trusses)
 
 
 def scan_request(wm: WorldModel, plant: str, skill: SkillDescription) -> SkillRequest:
@@ -103,7 +118,8 @@ def scan_request(wm: WorldModel, plant: str, skill: SkillDescription) -> SkillRe
     deck = wm.leaf_deck(plant)
     low = wm.stem_point(plant, min(t.z_min for t in trusses))[2]
     high = wm.stem_point(plant, deck.z_max)[2]
-    return SkillRequest(skill, plant, _stem_axis(wm, plant), low, high)
+    return SkillRequest(skill, plant, _stem_axis(wm, plant), low, high,
+                        tomatoes=_tomatoes(wm, plant))
 
 
 def look_request(
@@ -115,7 +131,7 @@ def look_request(
     z_low = wm.stem_point(plant, looked[0])[2]
     z_high = wm.stem_point(plant, looked[1])[2]
     return SkillRequest(skill, plant, _stem_axis(wm, plant), z_low, z_high, centre, hypothesis,
-                        truss, looked)
+                        truss, looked, _tomatoes(wm, plant))
 
 
 class QueryMachine:
@@ -129,7 +145,8 @@ class QueryMachine:
         tolerance: measurement tolerance (m) used by the rules.
         max_hypotheses: bound on the hypotheses of one family.
         max_decisions: safety bound on the loop.
-        reobserve_radius: a new detection this close (m) to an earlier one is the same truss.
+        reobserve_radius: a new detection this close (m) to an earlier one of a similar number
+            of tomatoes is the same truss seen again (kept, marked, and not matched twice).
         on_step: called after each decision with a one-line description (for progress output).
     """
 
@@ -302,7 +319,8 @@ class QueryMachine:
         detections = []
         new = 0
         for det in record.detections:
-            near = [k for k in known if math.dist(k.position, det.position) < self.reobserve_radius]
+            near = [k for k in known if math.dist(k.position, det.position) < self.reobserve_radius
+                    and _same_size(k.tomatoes, det.tomatoes)]
             if near:
                 closest = min(near, key=lambda k: math.dist(k.position, det.position))
                 detections.append(DetectionRecord(det.position, det.spread, det.tomatoes,

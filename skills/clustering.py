@@ -4,6 +4,10 @@ Single-linkage agglomerative clustering: tomatoes closer than ``distance`` (m) e
 truss, and chains of such neighbours too, which is how two trusses whose ends come close merge
 into one detection, as on the real rig. Clusters with fewer than ``min_tomatoes`` are dropped as
 strays.
+
+Knowledge-driven splitting: when the world model says how many tomatoes a truss carries, a
+cluster with clearly more (``split_above``) is two or more trusses merged; it is cut into
+``round(n / typical)`` clusters by average linkage on its own tomatoes.
 """
 
 from __future__ import annotations
@@ -11,14 +15,37 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 from scipy.cluster.hierarchy import fcluster, linkage
 
 from skills.base import TrussDetection, Vec3
 
 
+def _detection(members: npt.NDArray[np.float64]) -> TrussDetection:
+    centre = members.mean(axis=0)
+    spread = math.sqrt(float(np.mean(np.sum((members - centre) ** 2, axis=1))))
+    return TrussDetection(
+        position=(float(centre[0]), float(centre[1]), float(centre[2])),
+        spread=spread,
+        n_tomatoes=len(members),
+        tomato_positions=tuple((float(m[0]), float(m[1]), float(m[2])) for m in members),
+    )
+
+
+def split_merged(
+    members: npt.NDArray[np.float64], split_above: int, typical: float
+) -> list[npt.NDArray[np.float64]]:
+    """Cut a cluster of more than ``split_above`` tomatoes into trusses of about ``typical``."""
+    if len(members) <= split_above:
+        return [members]
+    parts = max(2, round(len(members) / typical))
+    labels = fcluster(linkage(members, method="average"), t=parts, criterion="maxclust")
+    return [members[labels == label] for label in np.unique(labels)]
+
+
 def cluster_trusses(
     tomatoes: list[Vec3], *, distance: float = 0.08, min_tomatoes: int = 2,
-    method: str = "single",
+    method: str = "single", split_above: int | None = None, typical: float | None = None,
 ) -> list[TrussDetection]:
     """Truss detections from tomato centres (robot frame), lowest truss first.
 
@@ -27,6 +54,8 @@ def cluster_trusses(
         distance: linkage distance threshold (m).
         min_tomatoes: smallest cluster that counts as a truss.
         method: scipy linkage method ("single", "average", ...).
+        split_above: a cluster with more tomatoes than this is split (None: never).
+        typical: tomatoes of a typical truss, for the number of parts (default split_above).
     """
     points = np.asarray(tomatoes, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0:
@@ -38,14 +67,7 @@ def cluster_trusses(
     detections = []
     for label in np.unique(labels):
         members = points[labels == label]
-        if len(members) < min_tomatoes:
-            continue
-        centre = members.mean(axis=0)
-        spread = math.sqrt(float(np.mean(np.sum((members - centre) ** 2, axis=1))))
-        detections.append(TrussDetection(
-            position=(float(centre[0]), float(centre[1]), float(centre[2])),
-            spread=spread,
-            n_tomatoes=len(members),
-            tomato_positions=tuple((float(m[0]), float(m[1]), float(m[2])) for m in members),
-        ))
+        parts = [members] if split_above is None else split_merged(
+            members, split_above, typical or float(split_above))
+        detections += [_detection(part) for part in parts if len(part) >= min_tomatoes]
     return sorted(detections, key=lambda d: d.position[2])

@@ -145,12 +145,17 @@ class TrussPerception:
         track_gate: tomato observations closer than this (m) are one tomato.
         cluster_distance: single-linkage distance (m) that joins tomatoes into one truss.
         min_tomatoes: fewest tomatoes that make a truss.
+        split_above: a cluster of more tomatoes is two trusses merged and is split (configured
+            from the world model's tomatoes per truss; None: never split).
+        typical: tomatoes of a typical truss, for how many parts a merged cluster has.
     """
 
     detector: TomatoDetector = field(default_factory=TomatoDetector)
     track_gate: float = 0.03
     cluster_distance: float = 0.085
     min_tomatoes: int = 2
+    split_above: int | None = None
+    typical: float | None = None
     _tracker: TomatoTracker = field(init=False)
 
     def __post_init__(self) -> None:
@@ -171,7 +176,8 @@ class TrussPerception:
     def trusses(self) -> list[TrussDetection]:
         """The tracks clustered into truss detections."""
         return cluster_trusses(self.tomatoes(), distance=self.cluster_distance,
-                               min_tomatoes=self.min_tomatoes)
+                               min_tomatoes=self.min_tomatoes, split_above=self.split_above,
+                               typical=self.typical)
 
 
 def _depth_edges(depth: FloatArray, jump: float) -> BoolArray:

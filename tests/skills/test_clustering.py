@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import pytest
@@ -62,3 +63,24 @@ def test_a_lone_tomato_is_not_a_truss():
     assert cluster_trusses([(0.9, 0.0, 0.5)], min_tomatoes=2) == []
     assert cluster_trusses([], min_tomatoes=2) == []
     assert len(cluster_trusses([(0.9, 0.0, 0.5)], min_tomatoes=1)) == 1
+
+
+def _truss_at(z: float, n: int, y: float = 0.0) -> list[tuple[float, float, float]]:
+    # n tomatoes on a small ring around (0.87, y, z), 2.5 cm apart: one single-linkage cluster
+    return [(0.87 + 0.03 * math.cos(2 * math.pi * i / n), y + 0.03 * math.sin(2 * math.pi * i / n),
+             z + 0.01 * (i % 3)) for i in range(n)]
+
+
+def test_a_cluster_beyond_the_tomatoes_a_truss_carries_is_split_into_two_trusses() -> None:
+    # a model truss and a neighbour's truss 9 cm apart: single linkage merges them
+    tomatoes = _truss_at(0.40, 8) + _truss_at(0.44, 7, y=-0.09)
+    (merged,) = cluster_trusses(tomatoes, distance=0.085)
+    assert merged.n_tomatoes == 15
+    parts = cluster_trusses(tomatoes, distance=0.085, split_above=12, typical=8)
+    assert sorted(p.n_tomatoes for p in parts) == [7, 8]
+    assert min(abs(p.position[1]) for p in parts) < 0.01   # the model truss, on its own again
+
+
+def test_a_truss_within_the_tomato_slack_is_not_split() -> None:
+    tomatoes = _truss_at(0.40, 11)
+    assert [d.n_tomatoes for d in cluster_trusses(tomatoes, split_above=12, typical=8)] == [11]
