@@ -78,9 +78,18 @@ class Associator:
         self.tolerance = tolerance
         self.tomato_tolerance = tomato_tolerance
         self.max_hypotheses = max_hypotheses
+        self._model: list[clingo.Symbol] | None = None
 
     def model_facts(self) -> list[clingo.Symbol]:
-        """truss/2, abs_range/3, radial_range/3, tomato_range/3, spacing/4 and the tolerances."""
+        """truss/2, abs_range/3, radial_range/3, tomato_range/3, spacing/4 and the tolerances.
+
+        Read once per associator: the prior knowledge does not change during a task.
+        """
+        if self._model is None:
+            self._model = self._query_model_facts()
+        return self._model
+
+    def _query_model_facts(self) -> list[clingo.Symbol]:
         facts = [fact("tolerance", mm(self.tolerance)),
                  fact("tomato_tolerance", self.tomato_tolerance)]
         for t in self.wm.trusses(self.plant):
@@ -163,13 +172,21 @@ class Associator:
         detections: list[clingo.Symbol],
         matchings: list[dict[str, str]],
     ) -> list[dict[str, tuple[int, int]]]:
-        """Where each matching expects the trusses it leaves missing (mm), via prediction.lp."""
-        facts = [*model, *detections]
-        for i, assign in enumerate(matchings):
-            facts.append(fact("hypothesis", i, 0))
-            facts += [fact("assoc", i, d, t) for d, t in assign.items()]
-        result = solve([rule_file("prediction")], facts, max_models=1)
+        """Where each matching expects the trusses it leaves missing (mm), via prediction.lp.
+
+        Matchings that leave nothing missing need no prediction, and when none does, the rule
+        file is not run at all.
+        """
         out: list[dict[str, tuple[int, int]]] = [{} for _ in matchings]
+        trusses = sum(1 for f in model if f.name == "truss")
+        incomplete = [i for i, assign in enumerate(matchings) if len(assign) < trusses]
+        if not incomplete:
+            return out
+        facts = [*model, *detections]
+        for i in incomplete:
+            facts.append(fact("hypothesis", i, 0))
+            facts += [fact("assoc", i, d, t) for d, t in matchings[i].items()]
+        result = solve([rule_file("prediction")], facts, max_models=1)
         for h, t, lo, hi in atoms(result.models[0], "predicted", 4):
             out[int(h)][str(t)] = (int(lo), int(hi))
         return out

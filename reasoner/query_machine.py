@@ -28,11 +28,9 @@ from reasoner.world_model import WorldModel
 _log = logging.getLogger("hypograph")
 
 CAPABILITIES = {"RegionScan": "region_scan", "TargetedLook": "targeted_look"}
-DECISION_QUERIES = (
-    "select_skills", "select_executions", "select_hypotheses", "select_associations",
-    "select_missing_trusses", "select_predicted_position", "select_looked_regions",
-    "select_required_trusses",
-)
+PRIOR_QUERIES = ("select_skills", "select_required_trusses")
+DECISION_QUERIES = ("select_task_graphs", "select_executions", "select_family_state",
+                    "select_looked_regions")
 
 
 @dataclass(frozen=True)
@@ -169,37 +167,40 @@ class QueryMachine:
         self.max_decisions = max_decisions
         self.reobserve_radius = reobserve_radius
         self.on_step = on_step or (lambda _: None)
+        self._prior: list[clingo.Symbol] | None = None
 
     # --- facts ------------------------------------------------------------------------------
 
-    def _current_family(self, task: NamedNode) -> list[HypothesisInfo]:
-        hypotheses = self.wm.hypotheses(task)
-        if not hypotheses:
-            return []
-        latest = max(h.family_sequence for h in hypotheses)
-        return [h for h in hypotheses if h.family_sequence == latest]
+    def prior_facts(self) -> list[clingo.Symbol]:
+        """The facts that hold for the whole task (Algorithm 1 queries them before its loop):
+        the skills the robot has and what they measure, and the trusses to localise."""
+        if self._prior is None:
+            facts: list[clingo.Symbol] = []
+            for s in self.wm.skills():
+                facts.append(fact("skill", s.iri.value))
+                if s.capability in CAPABILITIES:
+                    facts.append(fact("capability", s.iri.value,
+                                      clingo.Function(CAPABILITIES[s.capability])))
+            facts += [fact("required", t.value) for t in self.wm.required_trusses(self.plant)]
+            self._prior = facts
+        return self._prior
 
     def decision_facts(self, task: NamedNode) -> list[clingo.Symbol]:
         """The facts of one decision, all from world-model queries."""
-        facts: list[clingo.Symbol] = []
-        skills = self.wm.skills()
-        for s in skills:
-            facts.append(fact("skill", s.iri.value))
-            if s.capability in CAPABILITIES:
-                facts.append(fact("capability", s.iri.value, clingo.Function(CAPABILITIES[s.capability])))
-        facts += [fact("executed", e.skill.value) for e in self.wm.executions(task)]
-        facts += [fact("required", t.value) for t in self.wm.required_trusses(self.plant)]
-        for h in self._current_family(task):
+        facts = list(self.prior_facts())
+        graphs = self.wm.task_graphs(task)
+        facts += [fact("executed", e.skill.value)
+                  for e in self.wm.executions(task, graphs=graphs)]
+        for h in self.wm.family_state(task, self.plant):
             facts.append(fact("hypothesis", h.iri.value, h.family.value))
-            for d, t in self.wm.associations(h.iri).items():
-                facts.append(fact("assoc", h.iri.value, d.value, t.value))
-            for t in self.wm.missing_trusses(h.iri, self.plant):
+            facts += [fact("assoc", h.iri.value, d.value, t.value)
+                      for d, t in h.associations.items()]
+            for t, predicted in h.missing.items():
                 facts.append(fact("missing", h.iri.value, t.value))
-                predicted = self.wm.predicted_range(h.iri, t)
                 if predicted is not None:
                     facts.append(fact("predicted", h.iri.value, t.value, mm(predicted[0]),
                                       mm(predicted[1])))
-        for r in self.wm.looked_regions(task):
+        for r in self.wm.looked_regions(task, graphs=graphs):
             facts.append(fact("looked", r.iri.value, mm(r.z_min), mm(r.z_max)))
             if r.empty:
                 facts.append(fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max)))
@@ -228,8 +229,9 @@ class QueryMachine:
             shown = sorted(str(a) for a in d.atoms if a.name in (
                 "refuted", "concluded", "done", "done_with", "undetermined", "continue", "plan",
                 "no_consistent"))
+            queries = DECISION_QUERIES if outcome.decisions > 1 else PRIOR_QUERIES + DECISION_QUERIES
             decision = self.wm.write_decision(task, rule_files=["decide.lp"], atoms=shown,
-                                              queries=DECISION_QUERIES, status=status)
+                                              queries=queries, status=status)
             for h, region, truss in d.get("refuted", 3):
                 if h not in refuted_recorded:
                     refuted_recorded.add(str(h))

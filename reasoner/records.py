@@ -151,3 +151,14 @@ class HypothesisInfo:
     family_sequence: int
     sequence: int
     state: str
+
+
+@dataclass
+class HypothesisState:
+    """A hypothesis of the current family: what it associates, what it leaves missing and
+    where it predicts the missing trusses (plant-frame height range, or None)."""
+
+    iri: NamedNode
+    family: NamedNode
+    associations: dict[NamedNode, NamedNode] = field(default_factory=dict)
+    missing: dict[NamedNode, tuple[float, float] | None] = field(default_factory=dict)

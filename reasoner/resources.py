@@ -7,6 +7,7 @@ installed under ``reasoner/_data/``.
 
 from __future__ import annotations
 
+from functools import cache
 from pathlib import Path
 
 from reasoner.errors import InputError
@@ -14,6 +15,7 @@ from reasoner.errors import InputError
 _PACKAGE = Path(__file__).resolve().parent
 
 
+@cache
 def _data_root(name: str) -> Path:
     for candidate in (_PACKAGE / "_data" / name, _PACKAGE.parent / name):
         if candidate.is_dir():
@@ -31,6 +33,7 @@ def rules_dir() -> Path:
     return _data_root("rules")
 
 
+@cache
 def rule_file(name: str) -> Path:
     """The path of rule file ``name`` (with or without ``.lp``)."""
     path = rules_dir() / (name if name.endswith(".lp") else f"{name}.lp")

@@ -35,6 +35,7 @@ from reasoner.records import (
     ExecutionRecord,
     HypothesisInfo,
     HypothesisRecord,
+    HypothesisState,
     LeafDeck,
     LookedRegion,
     ModelTruss,
@@ -510,15 +511,26 @@ class WorldModel:
         self.backend.insert(q)
         return execution, detections
 
+    def task_graphs(self, task: NamedNode) -> list[NamedNode]:
+        """The measurement graphs of ``task``, which the other task queries are scoped to."""
+        return [_node(r, "execution") for r in self.select("select_task_graphs", {"task": task})]
+
+    def _task_select(self, query: str, task: NamedNode,
+                     graphs: Sequence[NamedNode] | None = None) -> list[Row]:
+        graphs = self.task_graphs(task) if graphs is None else graphs
+        if not graphs:
+            return []
+        return self.select(query, {"task": task}, named_graphs=graphs)
+
     def detections(self, task: NamedNode, *, reobservations: bool = False) -> list[Detection]:
         """The truss detections of ``task``, in the order they were made.
 
         Args:
             reobservations: also return detections that re-observe an earlier one.
         """
-        rows = self.select("select_detections", {"task": task})
+        rows = self._task_select("select_detections", task)
         if reobservations:
-            rows += self.select("select_reobservations", {"task": task})
+            rows += self._task_select("select_reobservations", task)
             rows.sort(key=lambda r: int(r["sequence"].value))  # type: ignore[union-attr]
         return [
             Detection(
@@ -531,9 +543,10 @@ class WorldModel:
             for r in rows
         ]
 
-    def executions(self, task: NamedNode) -> list[ExecutionInfo]:
-        """The skill executions of ``task``, in order."""
-        rows = self.select("select_executions", {"task": task})
+    def executions(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
+                   ) -> list[ExecutionInfo]:
+        """The skill executions of ``task``, in order (``graphs``: its task graphs, if known)."""
+        rows = self._task_select("select_executions", task, graphs)
         out = []
         for r in rows:
             events = r.get("events")
@@ -550,9 +563,10 @@ class WorldModel:
             ))
         return out
 
-    def looked_regions(self, task: NamedNode) -> list[LookedRegion]:
+    def looked_regions(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
+                       ) -> list[LookedRegion]:
         """The regions targeted looks of ``task`` covered (plant frame heights)."""
-        rows = self.select("select_looked_regions", {"task": task})
+        rows = self._task_select("select_looked_regions", task, graphs)
         return [LookedRegion(_node(r, "region"), _node(r, "execution"), _req_float(r, "zMin"),
                              _req_float(r, "zMax"),
                              r["empty"].value == "true")  # type: ignore[union-attr]
@@ -616,6 +630,23 @@ class WorldModel:
                                int(r["sequence"].value),  # type: ignore[union-attr]
                                r["state"].value)  # type: ignore[union-attr]
                 for r in rows]
+
+    def family_state(self, task: NamedNode, plant: str) -> list[HypothesisState]:
+        """The hypotheses of ``task``'s current family with their associations, missing trusses
+        and predictions, from one query (``select_family_state.rq``)."""
+        rows = self.select("select_family_state", {
+            "task": task, "index": HYPOTHESIS_INDEX_GRAPH, "prior": prior_graph(plant),
+            "plant": plant_iri(plant)})
+        states: dict[str, HypothesisState] = {}
+        for r in rows:
+            h = _node(r, "hypothesis")
+            state = states.setdefault(h.value, HypothesisState(h, _node(r, "family")))
+            if "detection" in r:
+                state.associations[_node(r, "detection")] = _node(r, "truss")
+            elif "missing" in r:
+                lo, hi = _float(r, "zMin"), _float(r, "zMax")
+                state.missing[_node(r, "missing")] = None if lo is None or hi is None else (lo, hi)
+        return sorted(states.values(), key=lambda s: s.iri.value)
 
     def associations(self, hypothesis: NamedNode) -> dict[NamedNode, NamedNode]:
         """Which objects are detected according to ``hypothesis``: detection → model object."""
