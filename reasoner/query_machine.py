@@ -20,7 +20,7 @@ from pyoxigraph import NamedNode
 
 from reasoner.association import AssociationOutcome, Associator, mm
 from reasoner.errors import RuleError, SkillError
-from reasoner.records import XYZ, DetectionRecord, ExecutionRecord, HypothesisInfo, SkillDescription
+from reasoner.records import XYZ, DetectionRecord, ExecutionRecord, SkillDescription
 from reasoner.resources import rule_file
 from reasoner.rule_engine import atoms, fact, solve
 from reasoner.world_model import WorldModel
