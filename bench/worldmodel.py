@@ -6,32 +6,37 @@ What it measures (DESIGN §10):
   graph (the ``three_truss`` model, validated once and re-based per plant), a pose, and one task
   with a scan execution (3 truss detections), a family of 2 hypotheses (each with a missing
   truss and its predicted range) and a targeted-look execution with a looked region.
-* One decision of the query machine runs the read queries it needs, for one random plant
-  (those of ``QueryMachine.decision_facts`` and of planning the next skill):
-  ``trusses``, ``spacings``, ``leaf_deck``, ``required_trusses``, ``detections``,
-  ``executions``, ``hypotheses``, then for every hypothesis ``associations`` and
-  ``missing_trusses`` and, for every missing truss, ``predicted_range``, then
-  ``looked_regions`` and ``skills`` (15 queries here). On pyoxigraph these are the
-  :class:`reasoner.world_model.WorldModel` methods (query and conversion into records); on
-  rdflib the same ``.rq`` texts (prepared once, which is rdflib's fastest way), with the same
-  graph scoping (a default-graph-scoped query runs on ``dataset.graph(iri)``, a
-  ``GRAPH``-pattern query on a ``Dataset(default_union=False)``) and inputs bound with
-  ``initBindings``, on an rdflib ``Dataset`` converted once from the pyoxigraph store; both
-  must return the same number of rows per query.
+* One decision for one random plant, timed end to end (median and p95), with every query it
+  runs timed too (every read goes through ``WorldModel.select``, which the benchmark wraps):
+
+  - ``--decision facts`` (default): ``QueryMachine.decision_facts`` — exactly what the query
+    machine reads before each decision, with its once-per-task prior facts already read;
+  - ``--decision reads``: every prior, task and per-hypothesis read method of the WorldModel
+    (trusses, spacings, leaf deck, required trusses, detections, executions, hypotheses, then
+    associations, missing trusses and predicted ranges per hypothesis, looked regions, skills).
+
+* rdflib: the queries a pyoxigraph decision ran (same ``.rq`` text, same inputs, same graph
+  scope) are replayed on an rdflib ``Dataset`` converted once from the store. The scope is
+  emulated: ``default_graph=[g]`` queries ``dataset.graph(g)``; ``named_graphs=[…]`` queries a
+  ``Dataset(default_union=False)`` view that shows only those graphs; neither queries the whole
+  ``Dataset(default_union=False)``. Inputs are bound with ``initBindings``, queries are prepared
+  once (rdflib's fastest way), and every call must return as many rows as on pyoxigraph.
 * For N > 1 a 1-plant store is built in the same process and its decisions are interleaved
   with the big store's, so "× 1 plant" is robust against background load.
-* Reported: median and p95 per decision (ms), per-query medians, load time and RSS growth of
-  the pyoxigraph store, and rdflib's median per decision with the ratio rdflib / pyoxigraph.
-  Each size runs in a fresh subprocess, so the memory figures are not blurred by earlier sizes.
+* Also reported: load time and RSS growth of the pyoxigraph store. Each size runs in a fresh
+  subprocess, so the memory figures are not blurred by earlier sizes.
 
-Targets (PASS/FAIL lines at the end): decision ≤ 1 ms median; at 10,000 plants ≤ 1.5× the
-1-plant median; ≥ 50× faster than rdflib at the largest size both ran.
+Targets (PASS/FAIL lines at the end): decision ≤ 1 ms median with 1 plant; at 10,000 plants
+≤ 1.5× the 1-plant median (judged twice: against the 1-plant store interleaved in the same
+process, which isolates the query plans from background load, and against the separate 1-plant
+run, which also includes process-wide effects of holding a big store); ≥ 50× faster than rdflib
+at the largest size both ran.
 
 Run from the repository root::
 
-    python bench/worldmodel.py                 # full run: 1, 100, 1,000, 10,000 plants (~4 min)
+    python bench/worldmodel.py                 # full run: 1, 100, 1,000, 10,000 plants
     python bench/worldmodel.py --quick         # 1 and 100 plants, fewer repeats (< 30 s)
-    python bench/worldmodel.py --sizes 1,1000 --repeat 500 --rdflib-max 1000
+    python bench/worldmodel.py --decision reads --sizes 1,1000 --repeat 500
     python bench/worldmodel.py --queries /tmp/rewritten    # try .rq rewrites (same file names)
     python bench/worldmodel.py --markdown bench/WORLDMODEL_RESULTS.md   # also write the tables
 """
@@ -52,10 +57,10 @@ import statistics
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 try:
     import reasoner  # noqa: F401  (installed, or run from an editable install)
@@ -77,38 +82,12 @@ from reasoner.records import (
 from reasoner.resources import plant_model_path
 from reasoner.store import LocalStore
 from reasoner.validation import require_valid_plant
-from reasoner.vocabulary import (
-    HYPOTHESIS_INDEX_GRAPH,
-    SKILLS_GRAPH,
-    plant_base,
-    plant_iri,
-    prior_graph,
-)
+from reasoner.vocabulary import plant_base, prior_graph
 from reasoner.world_model import WorldModel
-
-T = TypeVar("T")
 
 MODEL = "three_truss"
 FULL_SIZES = (1, 100, 1_000, 10_000)
 QUICK_SIZES = (1, 100)
-# the per-query table, in the order one decision runs them
-QUERY_ORDER = (
-    "trusses", "spacings", "leaf_deck", "required_trusses", "detections", "executions",
-    "hypotheses", "associations", "missing_trusses", "predicted_range", "looked_regions",
-    "skills",
-)
-# queries whose default graph is one named graph (the others read named graphs with GRAPH)
-DEFAULT_GRAPH_SCOPED = frozenset(
-    {"trusses", "spacings", "leaf_deck", "required_trusses", "hypotheses", "skills"})
-# query name -> .rq file; the scoping below mirrors reasoner/world_model.py
-RQ_FILE = {
-    "trusses": "select_trusses", "spacings": "select_spacings",
-    "leaf_deck": "select_leaf_deck", "required_trusses": "select_required_trusses",
-    "detections": "select_detections", "executions": "select_executions",
-    "hypotheses": "select_hypotheses", "associations": "select_associations",
-    "missing_trusses": "select_missing_trusses", "predicted_range": "select_predicted_position",
-    "looked_regions": "select_looked_regions", "skills": "select_skills",
-}
 TARGET_MEDIAN_MS = 1.0
 TARGET_FLATNESS = 1.5
 TARGET_SPEEDUP = 50.0
@@ -138,37 +117,37 @@ def percentile(values: Sequence[float], q: float) -> float:
     return ordered[lo] + (ordered[hi] - ordered[lo]) * (pos - lo)
 
 
+@dataclass
 class Timer:
-    """Times each query call of a decision; keeps every call's duration (s) by query name."""
+    """The duration (s) of every query call of one decision, by query name, in call order."""
 
-    def __init__(self) -> None:
-        self.calls: dict[str, list[float]] = {}
+    calls: dict[str, list[float]] = field(default_factory=dict)
 
-    def __call__(self, name: str, fn: Callable[..., T], *args: Any) -> T:
-        start = time.perf_counter()
-        result = fn(*args)
-        self.calls.setdefault(name, []).append(time.perf_counter() - start)
-        return result
+    def add(self, name: str, seconds: float) -> None:
+        self.calls.setdefault(name, []).append(seconds)
+
+
+# A timed decision: run it for a plant, timing its queries into the Timer.
+Decide = Callable[["Plant", Timer], object]
 
 
 @dataclass
 class Sample:
-    """Durations of repeated decisions on one backend."""
+    """Durations of repeated decisions on one backend, and of their queries."""
 
     decisions: list[float] = field(default_factory=list)
-    timer: Timer = field(default_factory=Timer)
+    per_query: dict[str, list[float]] = field(default_factory=dict)
     calls_per_decision: dict[str, int] = field(default_factory=dict)
 
-    def add(self, decide: Callable[[Plant, Timer], T], plant: Plant) -> T:
-        """Run and time one decision about ``plant``; return what ``decide`` returned."""
+    def add(self, decide: Decide, plant: Plant) -> None:
+        """Run and time one decision about ``plant``."""
         calls = Timer()
         start = time.perf_counter()
-        result = decide(plant, calls)
+        decide(plant, calls)
         self.decisions.append(time.perf_counter() - start)
         for name, durations in calls.calls.items():
-            self.timer.calls.setdefault(name, []).extend(durations)
+            self.per_query.setdefault(name, []).extend(durations)
             self.calls_per_decision[name] = len(durations)
-        return result
 
     def summary(self) -> dict[str, Any]:
         ms = [d * 1e3 for d in self.decisions]
@@ -176,7 +155,7 @@ class Sample:
             "repeats": len(ms),
             "median_ms": statistics.median(ms) if ms else math.nan,
             "p95_ms": percentile(ms, 0.95),
-            "per_query_ms": {k: statistics.median(v) * 1e3 for k, v in self.timer.calls.items()},
+            "per_query_ms": {k: statistics.median(v) * 1e3 for k, v in self.per_query.items()},
             "calls": self.calls_per_decision,
         }
 
@@ -222,11 +201,6 @@ class Plant:
 
     name: str
     task: ox.NamedNode
-
-
-def skill_iris(wm: WorldModel) -> dict[str, ox.NamedNode]:
-    """The skills of the world model by capability (``RegionScan``, ``TargetedLook``)."""
-    return {s.capability: s.iri for s in wm.skills()}
 
 
 def write_episode(
@@ -307,7 +281,7 @@ def build(n: int, seed: int, *, stock: bool = False) -> tuple[WorldModel, list[P
             batch = []
     if batch:
         wm.insert(batch)
-    skills = skill_iris(wm)
+    skills = {s.capability: s.iri for s in wm.skills()}
     model = wm.trusses(names[0])
     truss_names = [t.name for t in model]
     ranges = {t.name: (t.z_min, t.z_max) for t in model}
@@ -319,20 +293,143 @@ def build(n: int, seed: int, *, stock: bool = False) -> tuple[WorldModel, list[P
 # --- one decision on pyoxigraph -------------------------------------------------------------
 
 
-def decide_oxigraph(wm: WorldModel, plant: Plant, t: Timer) -> None:
-    """The world-model reads of one query-machine decision, through the WorldModel API."""
-    t("trusses", wm.trusses, plant.name)
-    t("spacings", wm.spacings, plant.name)
-    t("leaf_deck", wm.leaf_deck, plant.name)
-    t("required_trusses", wm.required_trusses, plant.name)
-    t("detections", wm.detections, plant.task)
-    t("executions", wm.executions, plant.task)
-    for h in t("hypotheses", wm.hypotheses, plant.task):
-        t("associations", wm.associations, h.iri)
-        for truss in t("missing_trusses", wm.missing_trusses, h.iri, plant.name):
-            t("predicted_range", wm.predicted_range, h.iri, truss)
-    t("looked_regions", wm.looked_regions, plant.task)
-    t("skills", wm.skills)
+@dataclass
+class Call:
+    """One ``WorldModel.select`` call: its query, inputs, graph scope and row count."""
+
+    name: str
+    text: str
+    substitutions: dict[str, Any]
+    default_graph: list[ox.NamedNode] | None
+    named_graphs: list[ox.NamedNode] | None
+    rows: int
+
+
+class Recorder:
+    """Wraps ``wm.select`` to time every query by name and, when asked, record the calls.
+
+    Every world-model read goes through ``WorldModel.select``, so this sees exactly the queries a
+    decision runs (whatever the query machine's current code asks for), with their scoping.
+    """
+
+    def __init__(self, wm: WorldModel) -> None:
+        self.timer: Timer | None = None
+        self.calls: list[Call] | None = None
+        select = wm.select
+
+        def recording_select(
+            query: str, substitutions: Mapping[str, Any] | None = None, *,
+            default_graph: Sequence[ox.NamedNode] | None = None,
+            named_graphs: Sequence[ox.NamedNode] | None = None,
+        ) -> list[Any]:
+            start = time.perf_counter()
+            rows = select(query, substitutions, default_graph=default_graph,
+                          named_graphs=named_graphs)
+            took = time.perf_counter() - start
+            shipped = query.startswith("select_") and "\n" not in query  # as WorldModel.select
+            name = query.removesuffix(".rq").removeprefix("select_") if shipped else "(text)"
+            if self.timer is not None:
+                self.timer.add(name, took)
+            if self.calls is not None:
+                self.calls.append(Call(
+                    name, world_model.query_text(query) if shipped else query,
+                    dict(substitutions or {}),
+                    None if default_graph is None else list(default_graph),
+                    None if named_graphs is None else list(named_graphs), len(rows)))
+            return rows
+
+        wm.select = recording_select  # type: ignore[method-assign]
+
+
+class Decision:
+    """One decision's world-model reads on one world model; ``prepare`` runs untimed first."""
+
+    def __init__(self, wm: WorldModel) -> None:
+        self.wm = wm
+
+    def prepare(self, plant: Plant) -> None:
+        """Whatever a running task has read before this decision (nothing by default)."""
+
+    def __call__(self, plant: Plant) -> None:
+        raise NotImplementedError
+
+
+class ReadsDecision(Decision):
+    """``--decision reads``: every prior, task and hypothesis read through the WorldModel API.
+
+    The prior is re-read and the hypotheses are read one method at a time (``associations``,
+    ``missing_trusses``, ``predicted_range`` for each).
+    """
+
+    def __call__(self, plant: Plant) -> None:
+        wm = self.wm
+        wm.trusses(plant.name)
+        wm.spacings(plant.name)
+        wm.leaf_deck(plant.name)
+        wm.required_trusses(plant.name)
+        wm.detections(plant.task)
+        wm.executions(plant.task)
+        for h in wm.hypotheses(plant.task):
+            wm.associations(h.iri)
+            for truss in wm.missing_trusses(h.iri, plant.name):
+                wm.predicted_range(h.iri, truss)
+        wm.looked_regions(plant.task)
+        wm.skills()
+
+
+class FactsDecision(Decision):
+    """``--decision facts``: ``QueryMachine.decision_facts``, what the machine reads to decide.
+
+    One query machine per plant; its once-per-task prior facts are read in ``prepare`` (as in a
+    running task), so a decision runs the machine's per-decision queries only.
+    """
+
+    def __init__(self, wm: WorldModel) -> None:
+        super().__init__(wm)
+        from reasoner.query_machine import QueryMachine
+
+        self.machine_type = QueryMachine
+        self.machines: dict[str, QueryMachine] = {}
+
+    def prepare(self, plant: Plant) -> None:
+        if plant.name not in self.machines:
+            machine = self.machine_type(self.wm, plant.name, {})
+            machine.prior_facts()
+            self.machines[plant.name] = machine
+
+    def __call__(self, plant: Plant) -> None:
+        self.machines[plant.name].decision_facts(plant.task)
+
+
+DECISIONS: dict[str, type[Decision]] = {"facts": FactsDecision, "reads": ReadsDecision}
+
+
+class OxigraphRun:
+    """Decisions of one kind on one pyoxigraph world model, their queries timed."""
+
+    def __init__(self, wm: WorldModel, kind: str) -> None:
+        self.recorder = Recorder(wm)
+        self.decision = DECISIONS[kind](wm)
+
+    def prepare(self, plant: Plant) -> None:
+        self.decision.prepare(plant)
+
+    def __call__(self, plant: Plant, t: Timer) -> None:
+        self.recorder.timer = t
+        try:
+            self.decision(plant)
+        finally:
+            self.recorder.timer = None
+
+    def record(self, plant: Plant) -> list[Call]:
+        """Run a decision untimed and return the queries it ran (for the rdflib replay)."""
+        self.prepare(plant)
+        self.recorder.calls = []
+        try:
+            self.decision(plant)
+            return self.recorder.calls
+        finally:
+            self.recorder.calls = None
 
 
 # --- the same queries on rdflib -------------------------------------------------------------
@@ -341,24 +438,8 @@ def decide_oxigraph(wm: WorldModel, plant: Plant, t: Timer) -> None:
 def to_rdflib_dataset(wm: WorldModel) -> rdflib.Dataset:
     """The world model's quads (all named graphs) in an rdflib Dataset (default_union=False)."""
     ds = rdflib.Dataset(default_union=False)
-    nodes: dict[Any, Any] = {}
+    data = wm.dump(ox.RdfFormat.N_QUADS)
     graphs: dict[str, rdflib.Graph] = {}
-
-    def node(t: Any) -> Any:
-        found = nodes.get(t)
-        if found is None:
-            if isinstance(t, ox.NamedNode):
-                found = rdflib.URIRef(t.value)
-            elif isinstance(t, ox.BlankNode):
-                found = rdflib.BNode(t.value)
-            elif t.language:
-                found = rdflib.Literal(t.value, lang=t.language)
-            elif t.datatype.value == str(rdflib.XSD.string):
-                found = rdflib.Literal(t.value)
-            else:
-                found = rdflib.Literal(t.value, datatype=rdflib.URIRef(t.datatype.value))
-            nodes[t] = found
-        return found
 
     def context(g: Any) -> rdflib.Graph:
         found = graphs.get(g.value)
@@ -366,94 +447,89 @@ def to_rdflib_dataset(wm: WorldModel) -> rdflib.Dataset:
             found = graphs[g.value] = ds.graph(rdflib.URIRef(g.value))
         return found
 
-    data = wm.dump(ox.RdfFormat.N_QUADS)
+    memo: dict[Any, Any] = {}
+
+    def node(t: Any) -> Any:
+        found = memo.get(t)
+        if found is None:
+            found = memo[t] = to_rdflib(t)
+        return found
+
     ds.addN((node(q.subject), node(q.predicate), node(q.object), context(q.graph_name))
             for q in ox.parse(data, format=ox.RdfFormat.N_QUADS))
     return ds
 
 
-# query name -> its input variables, in the order the decision passes them
-INPUTS: dict[str, tuple[str, ...]] = {
-    "trusses": ("plant",), "spacings": ("plant",), "leaf_deck": ("plant",),
-    "required_trusses": ("plant",), "detections": ("task",), "executions": ("task",),
-    "hypotheses": ("task",), "associations": ("hypothesis",),
-    "missing_trusses": ("hypothesis", "plant", "prior"),
-    "predicted_range": ("hypothesis", "truss"), "looked_regions": ("task",), "skills": (),
-}
+def to_rdflib(t: Any) -> Any:
+    """The rdflib term for a pyoxigraph term."""
+    if isinstance(t, ox.NamedNode):
+        return rdflib.URIRef(t.value)
+    if isinstance(t, ox.BlankNode):
+        return rdflib.BNode(t.value)
+    if isinstance(t, ox.Literal):
+        if t.language:
+            return rdflib.Literal(t.value, lang=t.language)
+        if t.datatype.value == str(rdflib.XSD.string):
+            return rdflib.Literal(t.value)
+        return rdflib.Literal(t.value, datatype=rdflib.URIRef(t.datatype.value))
+    raise TypeError(f"cannot convert {t!r} to rdflib")
 
 
-class RdflibWorld:
-    """The decision's queries on an rdflib Dataset, scoped like reasoner/world_model.py."""
+class ScopedDataset(rdflib.Dataset):
+    """A view of an rdflib Dataset's store that shows only some named graphs (and an empty
+    default graph): pyoxigraph's ``named_graphs=[…]`` without ``default_graph``."""
+
+    def __init__(self, store: Any, graphs: Iterable[rdflib.URIRef]) -> None:
+        super().__init__(store=store, default_union=False)
+        self.visible = {g: rdflib.Graph(store=store, identifier=g) for g in graphs}
+        self.empty_store = rdflib.Graph().store
+
+    def contexts(self, triple: Any = None) -> Iterator[rdflib.Graph]:  # type: ignore[override]
+        for graph in self.visible.values():
+            if triple is None or triple in graph:
+                yield graph
+
+    def get_context(self, identifier: Any, *args: Any, **kwargs: Any) -> rdflib.Graph:
+        found = self.visible.get(identifier)
+        return found if found is not None else rdflib.Graph(self.empty_store, identifier)
+
+
+class RdflibReplay:
+    """Replays recorded pyoxigraph calls on an rdflib Dataset, with the same graph scoping."""
 
     def __init__(self, ds: rdflib.Dataset) -> None:
         self.ds = ds
-        self.prepared: dict[str, RdflibQuery] = {
-            name: prepareQuery(world_model.query_text(rq)) for name, rq in RQ_FILE.items()}
+        self.prepared: dict[str, RdflibQuery] = {}
 
-    def in_graph(self, name: str, graph: ox.NamedNode, *args: Any) -> list[Any]:
-        """A query whose default graph is ``graph`` (pyoxigraph ``default_graph=[graph]``)."""
-        scoped = self.ds.graph(rdflib.URIRef(graph.value))
-        bindings = dict(zip(INPUTS[name], args, strict=True))
-        return list(scoped.query(self.prepared[name], initBindings=bindings))
+    def run(self, call: Call) -> int:
+        """Run one call; return its row count."""
+        query = self.prepared.get(call.text)
+        if query is None:
+            query = self.prepared[call.text] = prepareQuery(call.text)
+        bindings = {k: to_rdflib(v) for k, v in call.substitutions.items()}
+        target: rdflib.Graph
+        if call.default_graph is not None and call.named_graphs is None:
+            if len(call.default_graph) != 1:
+                raise NotImplementedError("rdflib replay: a default graph of several graphs")
+            target = self.ds.graph(rdflib.URIRef(call.default_graph[0].value))
+        elif call.default_graph is None and call.named_graphs is not None:
+            target = ScopedDataset(self.ds.store,
+                                   [rdflib.URIRef(g.value) for g in call.named_graphs])
+        elif call.default_graph is None:
+            target = self.ds
+        else:
+            raise NotImplementedError("rdflib replay: both default_graph and named_graphs")
+        return len(list(target.query(query, initBindings=bindings)))
 
-    def in_dataset(self, name: str, *args: Any) -> list[Any]:
-        """A query that reads named graphs with GRAPH patterns (empty default graph)."""
-        bindings = dict(zip(INPUTS[name], args, strict=True))
-        return list(self.ds.query(self.prepared[name], initBindings=bindings))
-
-    def decide(self, plant: Plant, t: Timer) -> dict[str, int]:
-        """The reads of one decision (same chain as :func:`decide_oxigraph`); rows per query."""
-        p = rdflib.URIRef(plant_iri(plant.name).value)
-        prior = prior_graph(plant.name)
-        task = rdflib.URIRef(plant.task.value)
-        rows: dict[str, int] = {}
-
-        def run(name: str, *args: Any) -> list[Any]:
-            result = (t(name, self.in_graph, name, *args) if name in DEFAULT_GRAPH_SCOPED
-                      else t(name, self.in_dataset, name, *args))
-            rows[name] = rows.get(name, 0) + len(result)
-            return result
-
-        run("trusses", prior, p)
-        run("spacings", prior, p)
-        run("leaf_deck", prior, p)
-        run("required_trusses", prior, p)
-        run("detections", task)
-        run("executions", task)
-        for row in run("hypotheses", HYPOTHESIS_INDEX_GRAPH, task):
-            h = row["hypothesis"]
-            run("associations", h)
-            for m in run("missing_trusses", h, p, rdflib.URIRef(prior.value)):
-                run("predicted_range", h, m["truss"])
-        run("looked_regions", task)
-        run("skills", SKILLS_GRAPH)
-        return rows
-
-
-def oxigraph_rows(wm: WorldModel, plant: Plant) -> dict[str, int]:
-    """Rows per query of one decision on pyoxigraph, to check that rdflib gets the same."""
-    rows: dict[str, int] = {}
-
-    def add(name: str, n: int) -> None:
-        rows[name] = rows.get(name, 0) + n
-
-    add("trusses", len(wm.trusses(plant.name)))
-    add("spacings", len(wm.spacings(plant.name)))
-    add("leaf_deck", 1)
-    add("required_trusses", len(wm.required_trusses(plant.name)))
-    add("detections", len(wm.detections(plant.task)))
-    add("executions", len(wm.executions(plant.task)))
-    hyps = wm.hypotheses(plant.task)
-    add("hypotheses", len(hyps))
-    for h in hyps:
-        add("associations", len(wm.associations(h.iri)))
-        missing = wm.missing_trusses(h.iri, plant.name)
-        add("missing_trusses", len(missing))
-        for m in missing:
-            add("predicted_range", int(wm.predicted_range(h.iri, m) is not None))
-    add("looked_regions", len(wm.looked_regions(plant.task)))
-    add("skills", len(wm.skills()))
-    return rows
+    def decide(self, calls: Sequence[Call], t: Timer) -> None:
+        """Replay one decision's calls, timing each; they must return the same row counts."""
+        for call in calls:
+            start = time.perf_counter()
+            rows = self.run(call)
+            t.add(call.name, time.perf_counter() - start)
+            if rows != call.rows:
+                raise SystemExit(f"rdflib returns {rows} rows for {call.name}, pyoxigraph "
+                                 f"{call.rows} (inputs {call.substitutions})")
 
 
 # --- one size, in its own process -----------------------------------------------------------
@@ -463,6 +539,7 @@ def oxigraph_rows(wm: WorldModel, plant: Plant) -> dict[str, int]:
 class Settings:
     """How much to measure per size (passed to the worker process as JSON)."""
 
+    decision: str          # "facts" or "reads"
     repeat: int            # pyoxigraph decisions per size, at most …
     min_repeat: int        # … and at least (the time budget may stop in between)
     budget_s: float        # seconds of pyoxigraph decisions per size
@@ -486,35 +563,43 @@ def use_queries(folder: Path) -> None:
     setattr(world_model, "query_text", text)  # noqa: B010  (WorldModel.select looks it up here)
 
 
-Run = tuple[Callable[[Plant, Timer], object], Sequence[Plant]]
-
-
-def sample(runs: Sequence[Run], rng: random.Random, most: int, least: int, budget_s: float,
-           first: Sample | None = None) -> list[Sample]:
+def sample(runs: Sequence[OxigraphRun], plant_lists: Sequence[Sequence[Plant]],
+           rng: random.Random, most: int, least: int, budget_s: float) -> list[Sample]:
     """Time decisions on random plants, one of each run in turn (order alternating).
 
     Interleaving the runs (the big store and a 1-plant store) makes their ratio robust against
-    background load that changes during the benchmark. The count of each run is between
-    ``least`` and ``most``, and stops at ``most`` or when ``budget_s`` is spent.
+    background load that changes during the benchmark. Each run gets between ``least`` and
+    ``most`` decisions; it stops at ``most`` or when ``budget_s`` is spent.
     """
-    out = [first if first is not None and k == 0 else Sample() for k in range(len(runs))]
+    out = [Sample() for _ in runs]
     deadline = time.perf_counter() + budget_s
     turn = 0
     while len(out[0].decisions) < most and (
             len(out[0].decisions) < least or time.perf_counter() < deadline):
         order = range(len(runs)) if turn % 2 == 0 else range(len(runs) - 1, -1, -1)
         for k in order:
-            decide, plants = runs[k]
-            out[k].add(decide, rng.choice(plants))
+            plant = rng.choice(plant_lists[k])
+            runs[k].prepare(plant)
+            out[k].add(runs[k], plant)
         turn += 1
     return out
 
 
-def on_oxigraph(wm: WorldModel) -> Callable[[Plant, Timer], None]:
-    """One decision on ``wm``, for :func:`sample`."""
-    def decide(plant: Plant, t: Timer) -> None:
-        decide_oxigraph(wm, plant, t)
-    return decide
+def sample_rdflib(run: OxigraphRun, replay: RdflibReplay, plants: Sequence[Plant],
+                  rng: random.Random, most: int, budget_s: float) -> Sample:
+    """Replay decisions on rdflib: at least 3, at most ``most``, within ``budget_s``."""
+    out = Sample()
+    first = Sample()
+    first.add(lambda _, t: replay.decide(run.record(plants[0]), t), plants[0])  # check, warm-up
+    if first.decisions[0] >= 1.0:  # slow enough that warming up does not matter: keep it
+        out = first
+    deadline = time.perf_counter() + budget_s
+    while len(out.decisions) < most and (
+            len(out.decisions) < 3 or time.perf_counter() < deadline):
+        plant = rng.choice(plants)
+        calls = run.record(plant)
+        out.add(lambda _, t, calls=calls: replay.decide(calls, t), plant)  # type: ignore[misc]
+    return out
 
 
 def run_size(n: int, settings: Settings) -> dict[str, Any]:
@@ -536,14 +621,16 @@ def run_size(n: int, settings: Settings) -> dict[str, Any]:
         "rss_mb": rss_after - rss_before, "loadavg": os.getloadavg()[0],
     }
     rng = random.Random(settings.seed + 1)
-    expected = oxigraph_rows(wm, plants[0])
-    runs: list[Run] = [(on_oxigraph(wm), plants)]
+    runs = [OxigraphRun(wm, settings.decision)]
+    plant_lists = [plants]
     small = None
     if n > 1:
         small, small_plants, _ = build(1, settings.seed, stock=settings.stock_load)
-        runs.append((on_oxigraph(small), small_plants))
-    sample(runs, rng, 20, 20, 0.0)  # warm up
-    measured = sample(runs, rng, settings.repeat, settings.min_repeat, settings.budget_s)
+        runs.append(OxigraphRun(small, settings.decision))
+        plant_lists.append(small_plants)
+    sample(runs, plant_lists, rng, 20, 20, 0.0)  # warm up
+    measured = sample(runs, plant_lists, rng, settings.repeat, settings.min_repeat,
+                      settings.budget_s)
     result["oxigraph"] = measured[0].summary()
     one = measured[-1].summary()
     result["one_plant_ms"] = one["median_ms"]
@@ -552,16 +639,10 @@ def run_size(n: int, settings: Settings) -> dict[str, Any]:
         small.close()
     if n <= settings.rdflib_max and settings.rdflib_repeat > 0:
         start = time.perf_counter()
-        world = RdflibWorld(to_rdflib_dataset(wm))
+        replay = RdflibReplay(to_rdflib_dataset(wm))
         result["rdflib_load_s"] = time.perf_counter() - start
-        first = Sample()
-        got = first.add(world.decide, plants[0])  # the check; the warm-up where that matters
-        if got != expected:
-            raise SystemExit(f"rdflib and pyoxigraph disagree: {got} != {expected}")
-        if first.decisions[0] < 1.0:
-            first = Sample()
-        result["rdflib"] = sample([(world.decide, plants)], rng, settings.rdflib_repeat, 3,
-                                  settings.rdflib_budget_s, first)[0].summary()
+        result["rdflib"] = sample_rdflib(runs[0], replay, plants, rng, settings.rdflib_repeat,
+                                         settings.rdflib_budget_s).summary()
     wm.close()
     return result
 
@@ -602,12 +683,15 @@ def tables(results: list[dict[str, Any]], rdflib_max: int) -> str:
     cols = len(results) + sum(1 for r in results if r.get("rdflib"))
     lines += ["", "Per-query median (ms per call; calls = calls per decision):", "",
               f"| query | calls | {head} |", "|---|---:|" + "---:|" * cols]
-    calls = results[0]["oxigraph"]["calls"]
-    for name in QUERY_ORDER:
+    names: dict[str, int] = {}
+    for r in results:
+        for name, count in r["oxigraph"]["calls"].items():
+            names.setdefault(name, count)
+    for name, count in names.items():
         cells = [fmt(r["oxigraph"]["per_query_ms"].get(name)) for r in results]
         cells += [fmt(r["rdflib"]["per_query_ms"].get(name), 2) for r in results
                   if r.get("rdflib")]
-        lines.append(f"| {name} | {calls.get(name, 0)} | " + " | ".join(cells) + " |")
+        lines.append(f"| {name} | {count} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -615,7 +699,8 @@ def verdicts(results: list[dict[str, Any]]) -> list[tuple[bool | None, str]]:
     """The DESIGN §10 targets as (passed, message); passed is None when not measured.
 
     The 1-plant median is that of the size-1 run (else the 1-plant store interleaved with the
-    smallest size); the 10,000-plant ratio is the interleaved one, robust to background load.
+    smallest size). The 10,000-plant ratio is given interleaved (robust to background load) and,
+    when size 1 ran too, across the two processes.
     """
     by_size = {r["plants"]: r for r in results}
     out: list[tuple[bool | None, str]] = []
@@ -625,12 +710,14 @@ def verdicts(results: list[dict[str, Any]]) -> list[tuple[bool | None, str]]:
                 f"decision median ≤ {TARGET_MEDIAN_MS} ms with 1 plant: {one:.3f} ms"))
     if 10_000 in by_size:
         big = by_size[10_000]
-        cross = (f"; across runs {big['oxigraph']['median_ms'] / one:.2f}×"
-                 if 1 in by_size else "")
+        ms = big["oxigraph"]["median_ms"]
         out.append((big["vs_one"] <= TARGET_FLATNESS,
-                    f"10,000 plants ≤ {TARGET_FLATNESS}× the 1-plant median: "
-                    f"{big['oxigraph']['median_ms']:.3f} / {big['one_plant_ms']:.3f} ms = "
-                    f"{big['vs_one']:.2f}× (interleaved{cross})"))
+                    f"10,000 plants ≤ {TARGET_FLATNESS}× the 1-plant median, interleaved in one "
+                    f"process: {ms:.3f} / {big['one_plant_ms']:.3f} ms = {big['vs_one']:.2f}×"))
+        if 1 in by_size:
+            out.append((ms <= TARGET_FLATNESS * one,
+                        f"10,000 plants ≤ {TARGET_FLATNESS}× the 1-plant median, separate "
+                        f"processes: {ms:.3f} / {one:.3f} ms = {ms / one:.2f}×"))
     else:
         out.append((None, "10,000 plants vs 1 plant: not measured (size 10000 not run)"))
     both = [r for r in results if r.get("rdflib")]
@@ -655,13 +742,16 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser.add_argument("--quick", action="store_true",
                         help="1 and 100 plants, fewer repeats (< 30 s)")
     parser.add_argument("--sizes", help="comma-separated plant counts (default 1,100,1000,10000)")
+    parser.add_argument("--decision", choices=sorted(DECISIONS), default="facts",
+                        help="facts: QueryMachine.decision_facts (default); reads: every prior, "
+                        "task and per-hypothesis read method")
     parser.add_argument("--repeat", type=int,
                         help="pyoxigraph decisions per size (default 1000, quick 200); at least "
                         "200 (quick 100) are run even if the 60 s (quick 5 s) budget is spent")
     parser.add_argument("--rdflib-max", type=int,
-                        help="largest size also run on rdflib (default 1000, quick 100; 0: none). "
-                        "At 1,000 plants one rdflib decision takes ~15 s; at 10,000 it would "
-                        "take tens of minutes (GRAPH ?g scans every graph)")
+                        help="largest size also run on rdflib (default 1000, quick 100; 0: none)."
+                        " At 10,000 plants rdflib needs minutes per decision wherever a query "
+                        "has GRAPH ?g (it evaluates the pattern in every graph)")
     parser.add_argument("--rdflib-repeat", type=int,
                         help="rdflib decisions per size, at most (default 200, quick 20); at least "
                         "3 are run even if the 20 s (quick 2 s) budget is spent")
@@ -691,7 +781,7 @@ def settings_from(args: argparse.Namespace) -> Settings:
     quick = args.quick
     repeat = args.repeat or (200 if quick else 1000)
     return Settings(
-        repeat=repeat, min_repeat=min(repeat, 100 if quick else 200),
+        decision=args.decision, repeat=repeat, min_repeat=min(repeat, 100 if quick else 200),
         budget_s=5.0 if quick else 60.0,
         rdflib_max=args.rdflib_max if args.rdflib_max is not None else (100 if quick else 1000),
         rdflib_repeat=args.rdflib_repeat or (20 if quick else 200),
@@ -720,9 +810,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"benchmark of {n:,} plants failed (exit {done.returncode})", file=sys.stderr)
             return 2
         results.append(json.loads(done.stdout.strip().splitlines()[-1]))
-    header = (f"World-model queries of one decision ({MODEL}; pyoxigraph {ox.__version__}, "
-              f"rdflib {rdflib.__version__}, Python {platform.python_version()}, "
-              f"{platform.machine()}; {time.perf_counter() - started:.0f} s wall)")
+    header = (f"World-model queries of one decision (`--decision {settings.decision}`; {MODEL}; "
+              f"pyoxigraph {ox.__version__}, rdflib {rdflib.__version__}, Python "
+              f"{platform.python_version()}, {platform.machine()}, {os.cpu_count()} CPUs; "
+              f"{time.perf_counter() - started:.0f} s wall)")
     if settings.queries:
         header += f"\n\nQueries overridden from {settings.queries}."
     if settings.stock_load:
