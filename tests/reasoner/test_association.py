@@ -1,0 +1,63 @@
+"""The association step: facts from the world model, all optimal matchings written as a family."""
+
+from __future__ import annotations
+
+import logging
+
+import pyoxigraph as ox
+import pytest
+
+from reasoner.association import Associator
+from reasoner.records import DetectionRecord, ExecutionRecord
+from reasoner.world_model import WorldModel
+
+SKILL_A = ox.NamedNode("https://w3id.org/hypograph/skill/a")
+SKILL_B = ox.NamedNode("https://w3id.org/hypograph/skill/b")
+
+
+def _task(wm: WorldModel, heights: list[float], *, radial: float = 0.08) -> ox.NamedNode:
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    task = wm.start_task(plant)
+    wm.write_execution(task, ExecutionRecord(skill=SKILL_A, detections=[
+        DetectionRecord((0.95 - radial, 0.0, z), 0.03, 8) for z in heights]))
+    return task
+
+
+def test_two_ambiguous_detections_give_a_family_of_two_hypotheses_with_predictions() -> None:
+    wm = WorldModel()
+    task = _task(wm, [0.465, 0.665])
+    outcome = Associator(wm, "three_truss").associate(task)
+    assert outcome.consistent and len(outcome.hypotheses) == 2
+    names = [sorted(t.value.rsplit("/", 1)[-1] for t in r.associations.values())
+             for r in outcome.records]
+    assert names == [["truss1", "truss2"], ["truss2", "truss3"]]
+    missing = {next(iter(r.predictions)).value.rsplit("/", 1)[-1]: next(iter(r.predictions.values()))
+               for r in outcome.records}
+    assert missing["truss3"][0] == pytest.approx(0.825) and missing["truss1"][1] == pytest.approx(0.305)
+    # the family is derived from the detections (PROV), and each hypothesis graph holds its own
+    rows = wm.select("""PREFIX prov: <http://www.w3.org/ns/prov#>
+        SELECT ?family ?d WHERE { GRAPH ?g { ?family prov:wasDerivedFrom ?d } }""",
+                     {"family": outcome.family})  # type: ignore[dict-item]
+    assert len(rows) == 2
+    assert [wm.associations(h) for h in outcome.hypotheses] == [r.associations for r in outcome.records]
+
+
+def test_hitting_the_hypothesis_bound_warns_and_names_it(caplog: pytest.LogCaptureFixture) -> None:
+    wm = WorldModel()
+    task = _task(wm, [0.465, 0.665])
+    with caplog.at_level(logging.WARNING, logger="hypograph"):
+        outcome = Associator(wm, "three_truss", max_hypotheses=1).associate(task)
+    assert outcome.bound_reached and len(outcome.hypotheses) == 1
+    assert "bound of 1 hypotheses (max_hypotheses)" in caplog.text
+
+
+def test_evidence_that_rules_out_every_matching_gives_no_consistent_hypothesis() -> None:
+    wm = WorldModel()
+    task = _task(wm, [])
+    # a targeted look saw nothing where truss1 must be, whatever the matching: no hypothesis
+    wm.write_execution(task, ExecutionRecord(skill=SKILL_B, looked=(0.25, 0.50), found_empty=True,
+                                             events=["nothing_seen"]))
+    outcome = Associator(wm, "three_truss").associate(task)
+    assert not outcome.consistent and outcome.family is None and outcome.hypotheses == []
+    assert wm.hypotheses(task) == []
