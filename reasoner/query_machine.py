@@ -29,8 +29,8 @@ _log = logging.getLogger("hypograph")
 
 CAPABILITIES = {"RegionScan": "region_scan", "TargetedLook": "targeted_look"}
 PRIOR_QUERIES = ("select_skills", "select_required_trusses")
-DECISION_QUERIES = ("select_task_graphs", "select_executions", "select_family_state",
-                    "select_looked_regions")
+DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_current_family",
+                    "select_family_state", "select_looked_regions")
 
 
 @dataclass(frozen=True)
@@ -189,8 +189,7 @@ class QueryMachine:
         """The facts of one decision, all from world-model queries."""
         facts = list(self.prior_facts())
         graphs = self.wm.task_graphs(task)
-        facts += [fact("executed", e.skill.value)
-                  for e in self.wm.executions(task, graphs=graphs)]
+        facts += [fact("executed", s.value) for s in self.wm.executed_skills(task, graphs=graphs)]
         for h in self.wm.family_state(task, self.plant):
             facts.append(fact("hypothesis", h.iri.value, h.family.value))
             facts += [fact("assoc", h.iri.value, d.value, t.value)

@@ -563,6 +563,11 @@ class WorldModel:
             ))
         return out
 
+    def executed_skills(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
+                        ) -> list[NamedNode]:
+        """The skills ``task`` has run."""
+        return [_node(r, "skill") for r in self._task_select("select_executed_skills", task, graphs)]
+
     def looked_regions(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
                        ) -> list[LookedRegion]:
         """The regions targeted looks of ``task`` covered (plant frame heights)."""
@@ -603,6 +608,7 @@ class WorldModel:
             hyp = NamedNode(f"{family.value}/hypothesis/{i}")
             iris.append(hyp)
             q += [
+                Quad(hyp, RDF_TYPE, HG.Hypothesis, hyp),  # names its own graph's subject
                 Quad(hyp, RDF_TYPE, HG.Hypothesis, idx), Quad(hyp, RDF_TYPE, PROV.Entity, idx),
                 Quad(hyp, HG.inFamily, family, idx), Quad(hyp, HG.sequence, Literal(i), idx),
             ]
@@ -633,14 +639,20 @@ class WorldModel:
 
     def family_state(self, task: NamedNode, plant: str) -> list[HypothesisState]:
         """The hypotheses of ``task``'s current family with their associations, missing trusses
-        and predictions, from one query (``select_family_state.rq``)."""
-        rows = self.select("select_family_state", {
-            "task": task, "index": HYPOTHESIS_INDEX_GRAPH, "prior": prior_graph(plant),
-            "plant": plant_iri(plant)})
-        states: dict[str, HypothesisState] = {}
+        and predictions: one query on the index, one on the family's own graphs."""
+        current = self.select("select_current_family", {"task": task},
+                              default_graph=[HYPOTHESIS_INDEX_GRAPH])
+        if not current:
+            return []
+        states = {_node(r, "hypothesis").value: HypothesisState(_node(r, "hypothesis"),
+                                                                _node(r, "family"))
+                  for r in current}
+        graphs = [s.iri for s in states.values()]
+        rows = self.select("select_family_state", {"prior": prior_graph(plant),
+                                                   "plant": plant_iri(plant)},
+                           named_graphs=[*graphs, prior_graph(plant)])
         for r in rows:
-            h = _node(r, "hypothesis")
-            state = states.setdefault(h.value, HypothesisState(h, _node(r, "family")))
+            state = states[_node(r, "hypothesis").value]
             if "detection" in r:
                 state.associations[_node(r, "detection")] = _node(r, "truss")
             elif "missing" in r:
