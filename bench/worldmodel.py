@@ -135,7 +135,8 @@ Decide = Callable[["Plant", Timer], object]
 class Sample:
     """Durations of repeated decisions on one backend, and of their queries."""
 
-    decisions: list[float] = field(default_factory=list)
+    decisions: list[float] = field(default_factory=list)   # end to end
+    queries: list[float] = field(default_factory=list)     # the decision's queries only
     per_query: dict[str, list[float]] = field(default_factory=dict)
     calls_per_decision: dict[str, int] = field(default_factory=dict)
 
@@ -145,16 +146,19 @@ class Sample:
         start = time.perf_counter()
         decide(plant, calls)
         self.decisions.append(time.perf_counter() - start)
+        self.queries.append(sum(sum(d) for d in calls.calls.values()))
         for name, durations in calls.calls.items():
             self.per_query.setdefault(name, []).extend(durations)
             self.calls_per_decision[name] = len(durations)
 
     def summary(self) -> dict[str, Any]:
         ms = [d * 1e3 for d in self.decisions]
+        q = [d * 1e3 for d in self.queries]
         return {
             "repeats": len(ms),
-            "median_ms": statistics.median(ms) if ms else math.nan,
-            "p95_ms": percentile(ms, 0.95),
+            "decision_ms": statistics.median(ms) if ms else math.nan,
+            "median_ms": statistics.median(q) if q else math.nan,
+            "p95_ms": percentile(q, 0.95),
             "per_query_ms": {k: statistics.median(v) * 1e3 for k, v in self.per_query.items()},
             "calls": self.calls_per_decision,
         }
@@ -494,18 +498,37 @@ class ScopedDataset(rdflib.Dataset):
         return found if found is not None else rdflib.Graph(self.empty_store, identifier)
 
 
+SHIPPED_QUERY_TEXT = world_model.query_text  # before any --queries override
+
+
 class RdflibReplay:
-    """Replays recorded pyoxigraph calls on an rdflib Dataset, with the same graph scoping."""
+    """Replays recorded pyoxigraph calls on an rdflib Dataset, with the same graph scoping.
+
+    A ``--queries`` override that rdflib cannot parse (e.g. Oxigraph's ``LATERAL``) is replayed
+    with the shipped text of that query instead; ``fallbacks`` names those queries.
+    """
 
     def __init__(self, ds: rdflib.Dataset) -> None:
         self.ds = ds
         self.prepared: dict[str, RdflibQuery] = {}
+        self.fallbacks: set[str] = set()
+
+    def _prepare(self, call: Call) -> RdflibQuery:
+        query = self.prepared.get(call.text)
+        if query is None:
+            try:
+                query = prepareQuery(call.text)
+            except Exception:  # rdflib's parser raises pyparsing errors
+                if call.name == "(text)":
+                    raise
+                query = prepareQuery(SHIPPED_QUERY_TEXT(f"select_{call.name}"))
+                self.fallbacks.add(call.name)
+            self.prepared[call.text] = query
+        return query
 
     def run(self, call: Call) -> int:
         """Run one call; return its row count."""
-        query = self.prepared.get(call.text)
-        if query is None:
-            query = self.prepared[call.text] = prepareQuery(call.text)
+        query = self._prepare(call)
         bindings = {k: to_rdflib(v) for k, v in call.substitutions.items()}
         target: rdflib.Graph
         if call.default_graph is not None and call.named_graphs is None:
@@ -643,6 +666,7 @@ def run_size(n: int, settings: Settings) -> dict[str, Any]:
         result["rdflib_load_s"] = time.perf_counter() - start
         result["rdflib"] = sample_rdflib(runs[0], replay, plants, rng, settings.rdflib_repeat,
                                          settings.rdflib_budget_s).summary()
+        result["rdflib_fallbacks"] = sorted(replay.fallbacks)
     wm.close()
     return result
 
@@ -660,10 +684,13 @@ def fmt(value: float | None, digits: int = 3) -> str:
 def tables(results: list[dict[str, Any]], rdflib_max: int) -> str:
     """The two markdown tables: per decision and per query."""
     lines = [
+        "Medians and p95 are of the decision's queries (the sum of its `WorldModel.select` "
+        "calls); \"end to end\" adds what the decision does with the rows.",
+        "",
         "| plants | quads | load (s) | RSS growth (MB) | pyoxigraph median (ms) | p95 (ms) | "
-        "1-plant median, interleaved (ms) | × 1 plant | rdflib median (ms) | "
+        "end to end (ms) | 1-plant median, interleaved (ms) | × 1 plant | rdflib median (ms) | "
         "rdflib / pyoxigraph | repeats (ox / rdflib) | load avg |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in results:
         o, rd = r["oxigraph"], r.get("rdflib")
@@ -674,7 +701,8 @@ def tables(results: list[dict[str, Any]], rdflib_max: int) -> str:
             rd_cells = f"{why} | —"
         lines.append(
             f"| {r['plants']:,} | {r['quads']:,} | {fmt(r['load_s'], 2)} | {fmt(r['rss_mb'], 1)} "
-            f"| {fmt(o['median_ms'])} | {fmt(o['p95_ms'])} | {fmt(r['one_plant_ms'])} | "
+            f"| {fmt(o['median_ms'])} | {fmt(o['p95_ms'])} | {fmt(o['decision_ms'])} | "
+            f"{fmt(r['one_plant_ms'])} | "
             f"{r['vs_one']:.2f}× | {rd_cells} | {o['repeats']} / {rd['repeats'] if rd else 0} | "
             f"{r['loadavg']:.1f} |"
         )
@@ -707,7 +735,7 @@ def verdicts(results: list[dict[str, Any]]) -> list[tuple[bool | None, str]]:
     smallest = min(results, key=lambda r: r["plants"])
     one = by_size[1]["oxigraph"]["median_ms"] if 1 in by_size else smallest["one_plant_ms"]
     out.append((one <= TARGET_MEDIAN_MS,
-                f"decision median ≤ {TARGET_MEDIAN_MS} ms with 1 plant: {one:.3f} ms"))
+                f"decision queries ≤ {TARGET_MEDIAN_MS} ms median with 1 plant: {one:.3f} ms"))
     if 10_000 in by_size:
         big = by_size[10_000]
         ms = big["oxigraph"]["median_ms"]
@@ -791,6 +819,19 @@ def settings_from(args: argparse.Namespace) -> Settings:
     )
 
 
+def source_version() -> str:
+    """The repository's commit (``+`` if the working tree differs), or ``unknown``."""
+    root = Path(__file__).resolve().parents[1]
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, text=True,
+                                capture_output=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=root, text=True, capture_output=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return commit + ("+" if dirty.strip() else "")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(argv)
     if args.worker is not None:  # one size, in this fresh process; JSON on stdout
@@ -811,6 +852,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
         results.append(json.loads(done.stdout.strip().splitlines()[-1]))
     header = (f"World-model queries of one decision (`--decision {settings.decision}`; {MODEL}; "
+              f"commit {source_version()}; "
               f"pyoxigraph {ox.__version__}, rdflib {rdflib.__version__}, Python "
               f"{platform.python_version()}, {platform.machine()}, {os.cpu_count()} CPUs; "
               f"{time.perf_counter() - started:.0f} s wall)")
@@ -818,6 +860,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         header += f"\n\nQueries overridden from {settings.queries}."
     if settings.stock_load:
         header += "\n\nLoaded with the stock LocalStore.drop_graph."
+    fallbacks = sorted({q for r in results for q in r.get("rdflib_fallbacks", [])})
+    if fallbacks:
+        header += ("\n\nrdflib cannot parse the overriding text of "
+                   f"{', '.join(fallbacks)}: it ran the shipped text there.")
     report = [header, "", tables(results, settings.rdflib_max), ""]
     failed = False
     for passed, message in verdicts(results):

@@ -23,6 +23,7 @@ from functools import cache
 from pathlib import Path
 from types import TracebackType
 
+import numpy as np
 import pyoxigraph as ox
 from pyoxigraph import Literal, NamedNode, Quad
 
@@ -691,20 +692,14 @@ class WorldModel:
 
     def predicted_position(
         self, hypothesis: NamedNode, truss: NamedNode, plant: str,
-        frame: NamedNode = ROBOT_FRAME,
     ) -> Position | None:
-        """Where should ``truss`` be under ``hypothesis``, in ``frame`` (on the stem axis)."""
+        """Where should ``truss`` be under ``hypothesis``: on the stem axis, in the robot frame,
+        between the heights the rules predicted."""
         predicted = self.predicted_range(hypothesis, truss)
         if predicted is None:
             return None
-        stem = self.stem(plant)
-        graph = self.frame_graph(plant, stem)
-        rotation, origin = graph.pose(stem.value, frame.value)
-        axes = graph.pose(self._frame(plant).value, frame.value)[0]
-        lo = origin + axes @ [0.0, 0.0, predicted[0]]
-        hi = origin + axes @ [0.0, 0.0, predicted[1]]
-        del rotation
-        return Position(frame.value, (lo + hi) / 2.0, lo, hi)
+        lo, hi = (np.asarray(self.stem_point(plant, z)) for z in predicted)
+        return Position(ROBOT_FRAME.value, (lo + hi) / 2.0, lo, hi)
 
     def refute(
         self,
