@@ -108,3 +108,16 @@ def test_with_a_store_the_episode_stays_queryable(tmp_path: Any) -> None:
         concluded = wm.conclusion(NamedNode(report["task"]))
         assert concluded is not None and concluded[0].value == report["conclusion"]["hypothesis"]
         assert wm.has_graph(GROUND_TRUTH_GRAPH)
+
+
+def test_two_plants_share_one_endpoint_and_their_episodes_stay_apart(oxigraph_server: str) -> None:
+    first = _run("2_1", endpoint=oxigraph_server, plant="row1-plant1")
+    second = _run("1", endpoint=oxigraph_server, plant="row1-plant2")
+    assert first["status"] == second["status"] == "done"
+    with WorldModel(endpoint=oxigraph_server) as wm:
+        assert {"row1-plant1", "row1-plant2"} <= set(wm.plants())
+        for report in (first, second):
+            task = NamedNode(report["task"])
+            assert [d.iri.value for d in wm.detections(task)] == [d["id"] for d in report["detections"]]
+            concluded = wm.conclusion(task)
+            assert concluded is not None and concluded[0].value == report["conclusion"]["hypothesis"]
