@@ -613,7 +613,8 @@ def sample_rdflib(run: OxigraphRun, replay: RdflibReplay, plants: Sequence[Plant
     """Replay decisions on rdflib: at least 3, at most ``most``, within ``budget_s``."""
     out = Sample()
     first = Sample()
-    first.add(lambda _, t: replay.decide(run.record(plants[0]), t), plants[0])  # check, warm-up
+    calls = run.record(plants[0])
+    first.add(lambda _, t: replay.decide(calls, t), plants[0])  # the check; also a warm-up
     if first.decisions[0] >= 1.0:  # slow enough that warming up does not matter: keep it
         out = first
     deadline = time.perf_counter() + budget_s

@@ -168,7 +168,7 @@ class LocalStore:
             raise StoreError(f"write failed: {error}") from None
 
     def drop_graph(self, graph: ox.NamedNode) -> None:
-        if graph in self._store.named_graphs():
+        if self._store.contains_named_graph(graph):
             self._store.remove_graph(graph)
 
     def graphs(self) -> list[ox.NamedNode]:
