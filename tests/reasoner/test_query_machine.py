@@ -109,3 +109,23 @@ def test_every_decision_is_recorded_with_its_rules_and_status(hidden: tuple[int,
     assert len(rows) == outcome.decisions
     assert sorted(r["status"].value for r in rows)[-1] in ("running", "done", "undetermined")
     assert outcome.status == "done"
+
+
+def test_skill_configuration_comes_from_the_plant_model() -> None:
+    from reasoner.query_machine import look_request, scan_request
+    from tests.conftest import DATA
+
+    wm = WorldModel()
+    by_capability = {s.capability: s for s in wm.skills()}
+    cases = (("three_truss", 0.30, 1.10, (6, 10)), (DATA / "five_truss.ttl", 0.20, 1.25, None))
+    for model, low, high, tomatoes in cases:
+        plant = wm.load_plant(model)
+        wm.set_plant_pose(plant, [0.95, 0.10])
+        scan = scan_request(wm, plant, by_capability["RegionScan"])
+        # the ROI runs from the lowest truss of the model to the top of its leaf-removal level
+        assert (scan.z_low, scan.z_high) == pytest.approx((low, high))
+        assert scan.stem_axis == pytest.approx((0.95, 0.10))
+        assert scan.tomatoes == tomatoes   # the five-truss model says nothing of tomatoes
+    truss1 = wm.trusses("three_truss")[0]
+    look = look_request(wm, "three_truss", by_capability["TargetedLook"], truss1.iri, (0.32, 0.42))
+    assert look.target == pytest.approx((0.95, 0.10, 0.37)) and look.looked == (0.32, 0.42)
