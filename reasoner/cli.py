@@ -239,7 +239,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--gui", action="store_true")
     p.add_argument("--save-images", metavar="DIR")
     p.add_argument("--width", type=int, default=320)
-    p.add_argument("--truss", help="Skill B: the model truss to look for (default truss1)")
+    p.add_argument("--truss", help="Skill B: the model truss to look for (default: the lowest)")
     p.set_defaults(func=_lazy("reasoner.episode", "cmd_sim"))
 
     p = sub.add_parser("experiment", help="reproduce the paper's Table I and Fig. 9")
