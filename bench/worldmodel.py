@@ -56,6 +56,7 @@ import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -265,15 +266,17 @@ def constant_time_drop(wm: WorldModel) -> None:
     backend.drop_graph = drop_graph  # type: ignore[method-assign]
 
 
-def build(n: int, seed: int, *, stock: bool = False) -> tuple[WorldModel, list[Plant], float]:
+def build(n: int, seed: int, *, stock: bool = False, disk: bool = False
+          ) -> tuple[WorldModel, list[Plant], float]:
     """A world model with ``n`` plants and their episodes; also the load time (s).
 
-    Unless ``stock``, graph drops use :func:`constant_time_drop` while loading.
+    Unless ``stock``, graph drops use :func:`constant_time_drop` while loading. With ``disk``
+    the store is an on-disk pyoxigraph store in a fresh temporary folder.
     """
     rng = random.Random(seed)
     template = template_quads()  # parsing and validating once is not part of the load time
     start = time.perf_counter()
-    wm = WorldModel()
+    wm = WorldModel(path=tempfile.mkdtemp(prefix="wm-bench-")) if disk else WorldModel()
     if not stock:
         constant_time_drop(wm)
     names = [f"p{i:05d}" for i in range(n)]
@@ -572,6 +575,7 @@ class Settings:
     seed: int = 1
     queries: str | None = None  # a folder of .rq files that override the shipped ones
     stock_load: bool = False    # load with the stock (O(graphs)) LocalStore.drop_graph
+    disk: bool = False          # on-disk stores instead of in-memory ones
 
 
 def use_queries(folder: Path) -> None:
@@ -636,7 +640,7 @@ def run_size(n: int, settings: Settings) -> dict[str, Any]:
         use_queries(Path(settings.queries))
     gc.collect()
     rss_before = rss_mb()
-    wm, plants, load_s = build(n, settings.seed, stock=settings.stock_load)
+    wm, plants, load_s = build(n, settings.seed, stock=settings.stock_load, disk=settings.disk)
     gc.collect()
     rss_after = rss_mb()
     assert isinstance(wm.backend, LocalStore)
@@ -649,7 +653,7 @@ def run_size(n: int, settings: Settings) -> dict[str, Any]:
     plant_lists = [plants]
     small = None
     if n > 1:
-        small, small_plants, _ = build(1, settings.seed, stock=settings.stock_load)
+        small, small_plants, _ = build(1, settings.seed, stock=settings.stock_load, disk=settings.disk)
         runs.append(OxigraphRun(small, settings.decision))
         plant_lists.append(small_plants)
     sample(runs, plant_lists, rng, 20, 20, 0.0)  # warm up
@@ -789,6 +793,8 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
                         "name (to measure a query rewrite)")
     parser.add_argument("--stock-load", action="store_true",
                         help="load with the stock LocalStore.drop_graph (O(graphs) per pose)")
+    parser.add_argument("--disk", action="store_true",
+                        help="on-disk pyoxigraph stores (in temporary folders) instead of in memory")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--markdown", type=Path, help="also write the report to this file")
     parser.add_argument("--check", action="store_true", help="exit 1 if a target fails")
@@ -816,7 +822,7 @@ def settings_from(args: argparse.Namespace) -> Settings:
         rdflib_repeat=args.rdflib_repeat or (20 if quick else 200),
         rdflib_budget_s=2.0 if quick else 20.0, seed=args.seed,
         queries=str(args.queries.resolve()) if args.queries else None,
-        stock_load=args.stock_load,
+        stock_load=args.stock_load, disk=args.disk,
     )
 
 
@@ -861,6 +867,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         header += f"\n\nQueries overridden from {settings.queries}."
     if settings.stock_load:
         header += "\n\nLoaded with the stock LocalStore.drop_graph."
+    if settings.disk:
+        header += "\n\nOn-disk stores (`--disk`)."
     fallbacks = sorted({q for r in results for q in r.get("rdflib_fallbacks", [])})
     if fallbacks:
         header += ("\n\nrdflib cannot parse the overriding text of "
