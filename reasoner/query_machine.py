@@ -168,6 +168,8 @@ class QueryMachine:
         self.reobserve_radius = reobserve_radius
         self.on_step = on_step or (lambda _: None)
         self._prior: list[clingo.Symbol] | None = None
+        self._skills: list[SkillDescription] | None = None   # prior, read once per task
+        self._ranks: dict[str, int] | None = None
 
     # --- facts ------------------------------------------------------------------------------
 
@@ -284,7 +286,9 @@ class QueryMachine:
         return result.family
 
     def _skill(self, iri: str) -> SkillDescription:
-        for s in self.wm.skills():
+        if self._skills is None:
+            self._skills = self.wm.skills()
+        for s in self._skills:
             if s.iri.value == iri:
                 return s
         raise RuleError(f"the rules planned {iri}, which the world model does not describe")
@@ -297,7 +301,9 @@ class QueryMachine:
         looks = d.get("plan", 3)
         if not looks:
             return None
-        ranks = {t.iri.value: t.rank for t in self.wm.trusses(self.plant)}
+        if self._ranks is None:
+            self._ranks = {t.iri.value: t.rank for t in self.wm.trusses(self.plant)}
+        ranks = self._ranks
         targets = {(str(h), str(t)): (int(lo), int(hi)) for h, t, lo, hi in d.get("target", 4)}
         s, h, t = min(looks, key=lambda p: (ranks.get(str(p[2]), 0), str(p[1])))
         lo, hi = targets[(str(h), str(t))]

@@ -133,6 +133,7 @@ class WorldModel:
         # chains of connections change only when a plant is loaded or posed, which this world
         # model does itself (one writer per plant), so they are cached until then
         self._chains: dict[tuple[str, str], FrameGraph] = {}
+        self._stems: dict[str, Row] = {}
         if load_ontology:
             self.ensure_ontology()
 
@@ -231,6 +232,7 @@ class WorldModel:
         """Write quads in one transaction (used to load several files all or nothing)."""
         self.backend.insert(quads)
         self._chains.clear()
+        self._stems.clear()
 
     def dataset_quads(self, path: Path) -> list[Quad]:
         """Parse a TriG or N-Quads file (e.g. a dump) into quads, or raise naming the file."""
@@ -321,11 +323,14 @@ class WorldModel:
                         _req_float(rows[0], "zMax"))
 
     def _stem_row(self, plant: str) -> Row:
+        if plant in self._stems:
+            return self._stems[plant]
         rows = self.select("select_stem", {"plant": plant_iri(plant)},
                            default_graph=[prior_graph(plant)])
         if not rows:
             self.require_plant(plant)
             raise InputError(f"plant {plant!r} has no stem or no frame")
+        self._stems[plant] = rows[0]
         return rows[0]
 
     def stem(self, plant: str) -> NamedNode:
