@@ -20,14 +20,9 @@ from typing import Any
 
 from pyoxigraph import NamedNode
 
-from reasoner.query_machine import (
-    QueryMachine,
-    SkillRequest,
-    TaskOutcome,
-    look_request,
-    scan_request,
-)
+from reasoner.query_machine import QueryMachine, TaskOutcome
 from reasoner.records import DetectionRecord, ExecutionRecord, ViewpointRecord
+from reasoner.skill_request import SkillRequest, look_request, scan_request
 from reasoner.world_model import WorldModel, open_world_model
 from sim.camera import CameraModel
 from sim.episode import Episode

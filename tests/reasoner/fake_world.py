@@ -6,8 +6,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from reasoner.query_machine import SkillRequest
 from reasoner.records import DetectionRecord, ExecutionRecord, ViewpointRecord
+from reasoner.skill_request import SkillRequest
 
 
 @dataclass

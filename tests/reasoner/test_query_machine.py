@@ -112,7 +112,7 @@ def test_every_decision_is_recorded_with_its_rules_and_status(hidden: tuple[int,
 
 
 def test_skill_configuration_comes_from_the_plant_model() -> None:
-    from reasoner.query_machine import look_request, scan_request
+    from reasoner.skill_request import look_request, scan_request
     from tests.conftest import DATA
 
     wm = WorldModel()
