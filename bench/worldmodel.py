@@ -12,8 +12,8 @@ What it measures (DESIGN §10):
   - ``--decision facts`` (default): ``QueryMachine.decision_facts`` — exactly what the query
     machine reads before each decision, with its once-per-task prior facts already read;
   - ``--decision reads``: every prior, task and per-hypothesis read method of the WorldModel
-    (trusses, spacings, leaf deck, required trusses, detections, executions, hypotheses, then
-    associations, missing trusses and predicted ranges per hypothesis, looked regions, skills).
+    (trusses, spacings, leaf deck, required trusses, detections, executions, hypotheses, the
+    associations of each, the current family's state, looked regions, skills).
 
 * rdflib: the queries a pyoxigraph decision ran (same ``.rq`` text, same inputs, same graph
   scope) are replayed on an rdflib ``Dataset`` converted once from the store. The scope is
@@ -73,7 +73,7 @@ import rdflib
 from rdflib.plugins.sparql import prepareQuery
 from rdflib.plugins.sparql.sparql import Query as RdflibQuery
 
-import reasoner.world_model as world_model
+import reasoner.world_model.session as session
 from reasoner.records import (
     DetectionRecord,
     ExecutionRecord,
@@ -81,7 +81,6 @@ from reasoner.records import (
     ViewpointRecord,
 )
 from reasoner.resources import plant_model_path
-from reasoner.store import LocalStore
 from reasoner.validation import require_valid_plant
 from reasoner.vocabulary import plant_base, prior_graph
 from reasoner.world_model import WorldModel
@@ -247,38 +246,15 @@ def write_episode(
     return task
 
 
-def constant_time_drop(wm: WorldModel) -> None:
-    """Make ``wm``'s graph drop O(1) for loading (``LocalStore.drop_graph`` is O(graphs)).
-
-    ``LocalStore.drop_graph`` tests ``graph in store.named_graphs()``, a scan of every named
-    graph, and ``set_plant_pose`` drops the localisation graph first: loading N plants costs
-    O(N²) (minutes at 10,000 plants). This does the same with ``contains_named_graph``.
-    """
-    backend = wm.backend
-    if not isinstance(backend, LocalStore):
-        return
-    store = backend._store
-
-    def drop_graph(graph: ox.NamedNode) -> None:
-        if store.contains_named_graph(graph):
-            store.remove_graph(graph)
-
-    backend.drop_graph = drop_graph  # type: ignore[method-assign]
-
-
-def build(n: int, seed: int, *, stock: bool = False, disk: bool = False
-          ) -> tuple[WorldModel, list[Plant], float]:
+def build(n: int, seed: int, *, disk: bool = False) -> tuple[WorldModel, list[Plant], float]:
     """A world model with ``n`` plants and their episodes; also the load time (s).
 
-    Unless ``stock``, graph drops use :func:`constant_time_drop` while loading. With ``disk``
-    the store is an on-disk pyoxigraph store in a fresh temporary folder.
+    With ``disk`` the store is an on-disk pyoxigraph store in a fresh temporary folder.
     """
     rng = random.Random(seed)
     template = template_quads()  # parsing and validating once is not part of the load time
     start = time.perf_counter()
     wm = WorldModel(path=tempfile.mkdtemp(prefix="wm-bench-")) if disk else WorldModel()
-    if not stock:
-        constant_time_drop(wm)
     names = [f"p{i:05d}" for i in range(n)]
     batch: list[ox.Quad] = []
     for name in names:
@@ -339,7 +315,7 @@ class Recorder:
                 self.timer.add(name, took)
             if self.calls is not None:
                 self.calls.append(Call(
-                    name, world_model.query_text(query) if shipped else query,
+                    name, session.query_text(query) if shipped else query,
                     dict(substitutions or {}),
                     None if default_graph is None else list(default_graph),
                     None if named_graphs is None else list(named_graphs), len(rows)))
@@ -364,8 +340,8 @@ class Decision:
 class ReadsDecision(Decision):
     """``--decision reads``: every prior, task and hypothesis read through the WorldModel API.
 
-    The prior is re-read and the hypotheses are read one method at a time (``associations``,
-    ``missing_trusses``, ``predicted_range`` for each).
+    The prior is re-read, the associations of every hypothesis are read one at a time, and
+    the current family's missing trusses and predicted ranges in one ``family_state``.
     """
 
     def __call__(self, plant: Plant) -> None:
@@ -378,8 +354,7 @@ class ReadsDecision(Decision):
         wm.executions(plant.task)
         for h in wm.hypotheses(plant.task):
             wm.associations(h.iri)
-            for truss in wm.missing_trusses(h.iri, plant.name):
-                wm.predicted_range(h.iri, truss)
+        wm.family_state(plant.task, plant.name)
         wm.looked_regions(plant.task)
         wm.skills()
 
@@ -501,7 +476,7 @@ class ScopedDataset(rdflib.Dataset):
         return found if found is not None else rdflib.Graph(self.empty_store, identifier)
 
 
-SHIPPED_QUERY_TEXT = world_model.query_text  # before any --queries override
+SHIPPED_QUERY_TEXT = session.query_text  # before any --queries override
 
 
 class RdflibReplay:
@@ -574,20 +549,19 @@ class Settings:
     rdflib_budget_s: float  # … within this many seconds, but at least 3
     seed: int = 1
     queries: str | None = None  # a folder of .rq files that override the shipped ones
-    stock_load: bool = False    # load with the stock (O(graphs)) LocalStore.drop_graph
     disk: bool = False          # on-disk stores instead of in-memory ones
 
 
 def use_queries(folder: Path) -> None:
     """Let the world model (and the rdflib side) read ``folder/NAME.rq`` where it exists."""
-    shipped = world_model.query_text
+    shipped = session.query_text
 
     @functools.cache
     def text(name: str) -> str:
         path = folder / (name if name.endswith(".rq") else f"{name}.rq")
         return path.read_text() if path.is_file() else shipped(name)
 
-    setattr(world_model, "query_text", text)  # noqa: B010  (WorldModel.select looks it up here)
+    setattr(session, "query_text", text)  # noqa: B010  (WorldModel.select looks it up here)
 
 
 def sample(runs: Sequence[OxigraphRun], plant_lists: Sequence[Sequence[Plant]],
@@ -640,12 +614,11 @@ def run_size(n: int, settings: Settings) -> dict[str, Any]:
         use_queries(Path(settings.queries))
     gc.collect()
     rss_before = rss_mb()
-    wm, plants, load_s = build(n, settings.seed, stock=settings.stock_load, disk=settings.disk)
+    wm, plants, load_s = build(n, settings.seed, disk=settings.disk)
     gc.collect()
     rss_after = rss_mb()
-    assert isinstance(wm.backend, LocalStore)
     result: dict[str, Any] = {
-        "plants": n, "quads": len(wm.backend), "load_s": load_s,
+        "plants": n, "quads": wm.quad_count(), "load_s": load_s,
         "rss_mb": rss_after - rss_before, "loadavg": os.getloadavg()[0],
     }
     rng = random.Random(settings.seed + 1)
@@ -653,7 +626,7 @@ def run_size(n: int, settings: Settings) -> dict[str, Any]:
     plant_lists = [plants]
     small = None
     if n > 1:
-        small, small_plants, _ = build(1, settings.seed, stock=settings.stock_load, disk=settings.disk)
+        small, small_plants, _ = build(1, settings.seed, disk=settings.disk)
         runs.append(OxigraphRun(small, settings.decision))
         plant_lists.append(small_plants)
     sample(runs, plant_lists, rng, 20, 20, 0.0)  # warm up
@@ -791,8 +764,6 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser.add_argument("--queries", type=Path,
                         help="a folder of .rq files that replace the shipped ones of the same "
                         "name (to measure a query rewrite)")
-    parser.add_argument("--stock-load", action="store_true",
-                        help="load with the stock LocalStore.drop_graph (O(graphs) per pose)")
     parser.add_argument("--disk", action="store_true",
                         help="on-disk pyoxigraph stores (in temporary folders) instead of in memory")
     parser.add_argument("--seed", type=int, default=1)
@@ -822,7 +793,7 @@ def settings_from(args: argparse.Namespace) -> Settings:
         rdflib_repeat=args.rdflib_repeat or (20 if quick else 200),
         rdflib_budget_s=2.0 if quick else 20.0, seed=args.seed,
         queries=str(args.queries.resolve()) if args.queries else None,
-        stock_load=args.stock_load, disk=args.disk,
+        disk=args.disk,
     )
 
 
@@ -865,8 +836,6 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"{time.perf_counter() - started:.0f} s wall)")
     if settings.queries:
         header += f"\n\nQueries overridden from {settings.queries}."
-    if settings.stock_load:
-        header += "\n\nLoaded with the stock LocalStore.drop_graph."
     if settings.disk:
         header += "\n\nOn-disk stores (`--disk`)."
     fallbacks = sorted({q for r in results for q in r.get("rdflib_fallbacks", [])})

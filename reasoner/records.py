@@ -153,6 +153,15 @@ class HypothesisInfo:
     state: str
 
 
+@dataclass(frozen=True)
+class FamilyInfo:
+    """A task's current hypothesis family and what it was derived from (detections, regions)."""
+
+    iri: NamedNode
+    sequence: int
+    derived_from: tuple[NamedNode, ...]
+
+
 @dataclass
 class HypothesisState:
     """A hypothesis of the current family: what it associates, what it leaves missing and

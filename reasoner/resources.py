@@ -43,8 +43,8 @@ def rule_file(name: str) -> Path:
 
 
 def queries_dir() -> Path:
-    """The folder of the SPARQL queries run by :mod:`reasoner.world_model`."""
-    return _PACKAGE / "queries"
+    """The folder of the SPARQL queries run by the :mod:`reasoner.world_model` package."""
+    return _PACKAGE / "world_model" / "queries"
 
 
 def scenarios_dir() -> Path:

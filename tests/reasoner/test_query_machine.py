@@ -77,8 +77,8 @@ def test_an_empty_look_refutes_a_hypothesis_and_the_provenance_query_says_why() 
     assert len(refuted) == 1
     text = (EXAMPLES / "why_refuted.rq").read_text()
     graphs = wm.graphs()
-    _, rows = wm.backend.select(text, substitutions={"hypothesis": refuted[0].iri},
-                                    default_graph=graphs, named_graphs=graphs)
+    _, rows = wm.run_query(text, {"hypothesis": refuted[0].iri},
+                           default_graph=graphs, named_graphs=graphs)
     (row,) = rows
     assert row["truss"].value.endswith("/truss1")
     assert row["skillLabel"].value == "Skill B"

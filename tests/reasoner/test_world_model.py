@@ -4,15 +4,27 @@ the same queries, the same answers."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pyoxigraph as ox
 import pytest
 
 from reasoner.records import DetectionRecord, ExecutionRecord, HypothesisRecord, ViewpointRecord
+from reasoner.store import Row
 from reasoner.vocabulary import HG, ROBOT_FRAME, plant_iri, prior_graph
 from reasoner.world_model import WorldModel
 from tests.conftest import DATA
+
+EXAMPLES = Path(__file__).parents[2] / "examples"
+
+
+def _example(wm: WorldModel, name: str, **inputs: ox.NamedNode) -> list[Row]:
+    """Run ``examples/NAME`` over every graph, as ``hypograph query`` does."""
+    graphs = wm.graphs()
+    _, rows = wm.run_query((EXAMPLES / name).read_text(), inputs,
+                           default_graph=graphs, named_graphs=graphs)
+    return rows
 
 
 def _scene(wm: WorldModel) -> tuple[str, ox.NamedNode, list[ox.NamedNode], dict[str, ox.NamedNode]]:
@@ -83,13 +95,16 @@ def test_paper_queries_about_hypotheses(wm: WorldModel) -> None:
     ], derived_from=[d1, d2])
     # which objects are detected according to hypothesis X?
     assert wm.associations(h1) == {d1: t["truss1"], d2: t["truss2"]}
-    # what are the alternatives to X?
-    assert wm.alternatives(h1) == [h2]
+    # what are the alternatives to X? (a user's query, run as `hypograph query` runs it)
+    (row,) = _example(wm, "alternatives.rq", hypothesis=h1)
+    assert row["alternative"] == h2
     # which trusses are missing under X, and where should they be?
-    assert wm.missing_trusses(h2, plant) == [t["truss1"]]
-    assert wm.predicted_range(h2, t["truss1"]) == (0.32, 0.42)
-    where = wm.predicted_position(h2, t["truss1"], plant)
-    assert where is not None and np.allclose(where.mean, [0.95, 0.0, 0.37])
+    (state2,) = [s for s in wm.family_state(task, plant) if s.iri == h2]
+    assert state2.missing == {t["truss1"]: (0.32, 0.42)}
+    (row,) = _example(wm, "where_should_truss_be.rq", hypothesis=h2, plant=plant_iri(plant))
+    assert row["truss"] == t["truss1"]
+    assert [float(row[k].value) for k in ("x", "y", "zLow", "zHigh")] == pytest.approx(
+        [0.95, 0.0, 0.32, 0.42])
     states = {h.iri: h.state for h in wm.hypotheses(task)}
     assert states == {h1: "open", h2: "open"}
 
@@ -105,7 +120,7 @@ def test_hypothesis_graphs_are_isolated_from_each_other(wm: WorldModel) -> None:
 
 
 def test_refutation_conclusion_and_pruning(wm: WorldModel) -> None:
-    plant, task, (d1, d2), t = _scene(wm)
+    _, task, (d1, d2), t = _scene(wm)
     _, (h1, h2) = wm.write_family(task, [HypothesisRecord({d1: t["truss1"], d2: t["truss2"]}),
                                          HypothesisRecord({d1: t["truss2"], d2: t["truss3"]})],
                                   derived_from=[d1, d2])
@@ -123,7 +138,7 @@ def test_refutation_conclusion_and_pruning(wm: WorldModel) -> None:
     concluded = wm.conclusion(task)
     assert concluded is not None and concluded[0] == h2
     assert concluded[1] == {t["truss2"]: d1, t["truss3"]: d2}
-    assert wm.missing_trusses(h2, plant) == [t["truss1"]]
+    assert wm.associations(h2) == {d1: t["truss2"], d2: t["truss3"]}, "the confirmed graph stays"
 
 
 def test_a_newer_family_supersedes_the_older(wm: WorldModel) -> None:

@@ -1,0 +1,74 @@
+"""The world model: prior knowledge, measurements and hypotheses in named graphs.
+
+One :class:`WorldModel` hides whether the store is in memory, on disk, or a remote SPARQL 1.1
+endpoint; the same ``.rq`` queries (in ``reasoner/world_model/queries/``) run on all three.
+Writes are append-only with fresh IRIs (Oxigraph does not detect write-write conflicts): a
+detection, a hypothesis, a refutation or a conclusion is a new node, and states are derived by
+queries. Deletion happens only in :meth:`WorldModel.conclude`, which prunes the alternatives.
+
+The class is put together from one part per kind of named graph (DESIGN §2):
+
+* :mod:`~reasoner.world_model.session` — the store: select, ask, insert, graphs, dump;
+* :mod:`~reasoner.world_model.prior` — the ontology, skills and plant-model (prior) graphs;
+* :mod:`~reasoner.world_model.frames` — the localisation graphs and positions along frame chains;
+* :mod:`~reasoner.world_model.measurements` — tasks and one graph per skill execution;
+* :mod:`~reasoner.world_model.hypotheses` — hypothesis graphs and the hypothesis index graph;
+
+and :mod:`~reasoner.world_model.terms` reads values out of query rows for all of them. Each
+write-side module builds its quads in pure functions (``execution_quads``, ``family_quads``, …)
+that can be checked without a store.
+
+Example:
+    >>> wm = WorldModel()
+    >>> plant = wm.load_plant("three_truss")
+    >>> [t.name for t in wm.trusses(plant)]
+    ['truss1', 'truss2', 'truss3']
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from reasoner.errors import StoreError
+from reasoner.world_model.frames import Frames
+from reasoner.world_model.hypotheses import Hypotheses
+from reasoner.world_model.measurements import Measurements
+from reasoner.world_model.session import open_backend, query_text
+
+__all__ = ["WorldModel", "open_world_model", "query_text"]
+
+
+class WorldModel(Hypotheses, Measurements, Frames):
+    """A named-graph world model over pyoxigraph or a SPARQL endpoint.
+
+    Args:
+        path: folder of an on-disk store (created if missing); None keeps it in memory.
+        endpoint: URL of a SPARQL 1.1 endpoint instead of an embedded store.
+        max_extent: measurements farther than this from the robot base (m) are rejected.
+        load_ontology: load the ontology and skill descriptions unless they are there already.
+    """
+
+    def __init__(
+        self,
+        *,
+        path: str | Path | None = None,
+        endpoint: str | None = None,
+        max_extent: float = 10.0,
+        load_ontology: bool = True,
+    ) -> None:
+        super().__init__(open_backend(path, endpoint))
+        self.max_extent = max_extent
+        if load_ontology:
+            self.ensure_ontology()
+
+
+def open_world_model(
+    store: str | Path | None = None, endpoint: str | None = None
+) -> WorldModel:
+    """Open the world model a CLI user asked for (``--store PATH`` or ``--endpoint URL``)."""
+    try:
+        return WorldModel(path=store, endpoint=endpoint)
+    except StoreError:
+        raise
+    except OSError as error:
+        raise StoreError(f"cannot open store {store or endpoint}: {error}") from None

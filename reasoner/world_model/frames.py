@@ -1,0 +1,146 @@
+"""Frames: where the plant is (the localisation graph), and positions composed along chains.
+
+Named graphs: one localisation graph per plant (``localisation_graph(plant)``) holds the plant
+frame's pose in the robot base frame, as the robot's localisation gives it; :class:`Frames`
+replaces it (its one owner) and reads it together with the plant's prior graph. There is no
+world frame: a position in another frame is the chain of connections that leads to it (found by
+the property-path query ``select_connection_chain``), composed in numpy by
+:class:`~reasoner.geometry.FrameGraph`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import pyoxigraph as ox
+from pyoxigraph import Literal, NamedNode, Quad
+
+from reasoner.errors import MeasurementError
+from reasoner.geometry import FrameGraph, Position, connection_from_row, yaw_quaternion
+from reasoner.records import XYZ
+from reasoner.store import Backend
+from reasoner.vocabulary import (
+    HG,
+    RDF_TYPE,
+    RDFS_LABEL,
+    ROBOT_FRAME,
+    localisation_graph,
+    plant_base,
+    prior_graph,
+)
+from reasoner.world_model.prior import PriorGraphs
+
+
+def pose_values(position: Sequence[float], yaw: float) -> list[float]:
+    """A plant position (x, y[, z]) as three floats; raise if it or ``yaw`` is not finite."""
+    values = [float(v) for v in position] + [0.0] * (3 - len(position))
+    if not all(math.isfinite(v) for v in [*values, yaw]):
+        raise MeasurementError(f"plant pose {values}, yaw {yaw} is not finite")
+    return values
+
+
+def pose_quads(plant: str, frame: NamedNode, position: Sequence[float], yaw: float) -> list[Quad]:
+    """The localisation graph of ``plant``: ``frame`` at ``position`` (x, y, z) and ``yaw``
+    (radians about z) in the robot base frame, as one geometric connection."""
+    graph = localisation_graph(plant)
+    pose = NamedNode(plant_base(plant) + "poseInRobotFrame")
+    qx, qy, qz, qw = yaw_quaternion(yaw)
+    x, y, z = (float(v) for v in position)
+    triples: list[tuple[NamedNode, NamedNode | Literal]] = [
+        (RDF_TYPE, HG.GeometricConnection), (HG.source, ROBOT_FRAME), (HG.target, frame),
+        (HG.expressedIn, ROBOT_FRAME), (HG.x, Literal(x)), (HG.y, Literal(y)),
+        (HG.z, Literal(z)), (HG.qx, Literal(qx)), (HG.qy, Literal(qy)),
+        (HG.qz, Literal(qz)), (HG.qw, Literal(qw)),
+    ]
+    quads = [Quad(pose, p, o, graph) for p, o in triples]
+    quads.append(Quad(ROBOT_FRAME, RDF_TYPE, HG.Frame, graph))
+    quads.append(Quad(ROBOT_FRAME, RDFS_LABEL, Literal("robot base frame"), graph))
+    return quads
+
+
+class Frames(PriorGraphs):
+    """The localisation graphs, and positions read along the prior and localisation graphs.
+
+    Chains of connections change only when a plant is loaded or posed, which this world model
+    does itself (one writer per plant), so they are cached until then.
+    """
+
+    def __init__(self, backend: Backend) -> None:
+        super().__init__(backend)
+        self._chains: dict[tuple[str, str], FrameGraph] = {}
+
+    def _forget(self) -> None:
+        self._chains.clear()
+        super()._forget()
+
+    def set_plant_pose(self, plant: str, position: Sequence[float], yaw: float = 0.0) -> None:
+        """Record where the plant frame is in the robot base frame (from localisation).
+
+        The localisation graph holds only the latest pose: it is replaced, by its one owner.
+        """
+        values = pose_values(position, yaw)
+        quads = pose_quads(plant, self._frame(plant), values, yaw)
+        self._drop_graph(localisation_graph(plant))
+        self._write(quads)
+        self._chains = {k: v for k, v in self._chains.items() if k[0] != plant}
+
+    def frame_graph(self, plant: str, obj: NamedNode) -> FrameGraph:
+        """The connections that place ``obj`` (found by a property-path query), as a graph."""
+        key = (plant, obj.value)
+        if key not in self._chains:
+            self._chains[key] = self._query_frame_graph(plant, obj)
+        return self._chains[key]
+
+    def _query_frame_graph(self, plant: str, obj: NamedNode) -> FrameGraph:
+        rows = self.select("select_connection_chain", {"object": obj},
+                           default_graph=[prior_graph(plant), localisation_graph(plant)])
+        plain = [{k: (v.value if not isinstance(v, ox.Triple) else str(v)) for k, v in r.items()}
+                 for r in rows]
+        return FrameGraph([connection_from_row(r) for r in plain])
+
+    def position(self, plant: str, obj: NamedNode, frame: NamedNode = ROBOT_FRAME) -> Position:
+        """Where ``obj`` of ``plant`` is predicted to be in ``frame``, from the prior chain."""
+        return self.frame_graph(plant, obj).position(obj.value, frame.value)
+
+    def to_plant_frame(self, plant: str, point: Sequence[float]) -> XYZ:
+        """A robot-frame point expressed in the plant frame (origin at the stem base)."""
+        return self.to_plant_frame_many(plant, [point])[0]
+
+    def to_plant_frame_many(self, plant: str, points: Sequence[Sequence[float]]) -> list[XYZ]:
+        """Robot-frame points expressed in the plant frame, with one chain query for all."""
+        frame = self._frame(plant)
+        graph = self.frame_graph(plant, frame)
+        out = []
+        for point in points:
+            p = graph.inverse_transform(point, frame.value, ROBOT_FRAME.value)
+            out.append((float(p[0]), float(p[1]), float(p[2])))
+        return out
+
+    def to_robot_frame(self, plant: str, point: Sequence[float]) -> XYZ:
+        """A plant-frame point expressed in the robot base frame."""
+        frame = self._frame(plant)
+        p = self.frame_graph(plant, frame).transform(point, frame.value, ROBOT_FRAME.value)
+        return float(p[0]), float(p[1]), float(p[2])
+
+    def stem_point(self, plant: str, height: float) -> XYZ:
+        """The robot-frame point on the stem axis ``height`` above the stem base."""
+        stem, frame = self.stem(plant), self._frame(plant)
+        graph = self.frame_graph(plant, stem)
+        origin = graph.pose(stem.value, ROBOT_FRAME.value)[1]
+        axes = graph.pose(frame.value, ROBOT_FRAME.value)[0]
+        p = origin + axes @ [0.0, 0.0, float(height)]
+        return float(p[0]), float(p[1]), float(p[2])
+
+    def stem_coordinates(self, plant: str, points: Sequence[Sequence[float]]
+                         ) -> list[tuple[float, float]]:
+        """Robot-frame points as (height above the stem base, distance from the stem axis)."""
+        stem, frame = self.stem(plant), self._frame(plant)
+        graph = self.frame_graph(plant, stem)
+        rotation, origin = graph.pose(frame.value, ROBOT_FRAME.value)
+        base = rotation.T @ (graph.pose(stem.value, ROBOT_FRAME.value)[1] - origin)
+        out = []
+        for point in points:
+            local = graph.inverse_transform(point, frame.value, ROBOT_FRAME.value) - base
+            out.append((float(local[2]), float(math.hypot(local[0], local[1]))))
+        return out

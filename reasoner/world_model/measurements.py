@@ -1,0 +1,254 @@
+"""Measurements: tasks, skill executions, their viewpoints, detections and looked regions.
+
+Named graphs: each skill execution is written as its own measurement graph, named by the
+execution's IRI (SOSA observations with PROV provenance); a task (one episode about one plant)
+is a node in the hypothesis index graph (``HYPOTHESIS_INDEX_GRAPH``). :class:`Measurements`
+writes both, append-only, and reads a task's measurement graphs only (found first by
+``select_task_graphs``), so its reads stay fast however many tasks the store holds.
+"""
+
+from __future__ import annotations
+
+import math
+import uuid
+from collections.abc import Sequence
+
+from pyoxigraph import Literal, NamedNode, Quad
+
+from reasoner.errors import MeasurementError
+from reasoner.records import Detection, ExecutionInfo, ExecutionRecord, LookedRegion
+from reasoner.store import Row
+from reasoner.vocabulary import (
+    CAMERA,
+    HG,
+    HYPOTHESIS_INDEX_GRAPH,
+    PROV,
+    RDF_TYPE,
+    RDFS_LABEL,
+    ROBOT_FRAME,
+    RUN_BASE,
+    SOSA,
+    TOM,
+    plant_iri,
+)
+from reasoner.world_model.prior import PriorGraphs
+from reasoner.world_model.terms import (
+    flag,
+    integer,
+    node,
+    now,
+    optional_float,
+    optional_node,
+    real,
+)
+
+
+def task_quads(task: NamedNode, plant: str, description: str, started: Literal) -> list[Quad]:
+    """The index entry of a task about ``plant``, started at ``started``."""
+    g = HYPOTHESIS_INDEX_GRAPH
+    quads = [
+        Quad(task, RDF_TYPE, HG.Task, g), Quad(task, HG.concerns, plant_iri(plant), g),
+        Quad(task, PROV.startedAtTime, started, g),
+    ]
+    if description:
+        quads.append(Quad(task, RDFS_LABEL, Literal(description), g))
+    return quads
+
+
+def check_point(what: str, point: Sequence[float], max_extent: float) -> None:
+    """Raise MeasurementError unless ``point`` is a finite 3-D point within ``max_extent`` (m)
+    of the robot base."""
+    if len(point) != 3 or not all(math.isfinite(float(v)) for v in point):
+        raise MeasurementError(f"{what} {tuple(point)} is not a finite 3-D point")
+    if math.dist(point, (0.0, 0.0, 0.0)) > max_extent:
+        raise MeasurementError(
+            f"{what} {tuple(round(float(v), 3) for v in point)} lies more than "
+            f"{max_extent} m from the robot base: outside the robot frame's extent"
+        )
+
+
+def check_execution(record: ExecutionRecord, max_extent: float) -> None:
+    """Raise MeasurementError at the first non-finite or out-of-frame value of ``record``."""
+    for d in record.detections:
+        check_point("detection", d.position, max_extent)
+        if not (math.isfinite(d.spread) and d.spread >= 0):
+            raise MeasurementError(f"detection spread {d.spread} is not a non-negative number")
+    for v in record.viewpoints:
+        check_point("viewpoint", v.position, max_extent)
+    if record.looked is not None and not all(math.isfinite(z) for z in record.looked):
+        raise MeasurementError(f"looked region {record.looked} is not finite")
+
+
+def execution_quads(
+    task: NamedNode,
+    execution: NamedNode,
+    n: int,
+    record: ExecutionRecord,
+    ended: Literal,
+    *,
+    detections: Sequence[tuple[NamedNode, int]] = (),
+) -> list[Quad]:
+    """The measurement graph of one skill execution, named ``execution`` (``n``-th of ``task``).
+
+    Args:
+        detections: the IRI and sequence number of each of ``record.detections``, in order;
+            each becomes a ``sosa:Observation`` whose result is a geometric connection from the
+            robot base frame.
+        ended: when the execution ended (also the detections' phenomenon time).
+    """
+    if len(detections) != len(record.detections):
+        raise ValueError(f"{len(record.detections)} detections need as many IRIs, "
+                         f"not {len(detections)}")
+    g = execution
+    q: list[Quad] = [
+        Quad(execution, RDF_TYPE, HG.SkillExecution, g),
+        Quad(execution, HG.partOfTask, task, g),
+        Quad(execution, HG.executes, record.skill, g),
+        Quad(execution, HG.sequence, Literal(n), g),
+        Quad(execution, PROV.endedAtTime, ended, g),
+    ]
+    q += [Quad(execution, HG.event, Literal(e), g) for e in dict.fromkeys(record.events)]
+    q += [Quad(execution, HG.parameter, Literal(f"{k}={v}"), g)
+          for k, v in sorted(record.parameters.items())]
+    if record.hypothesis is not None:
+        q.append(Quad(execution, HG.forHypothesis, record.hypothesis, g))
+    if record.target is not None:
+        q.append(Quad(execution, HG.forObject, record.target, g))
+    for i, v in enumerate(record.viewpoints):
+        vp = NamedNode(f"{execution.value}/viewpoint/{i}")
+        q += [
+            Quad(execution, HG.hasViewpoint, vp, g), Quad(vp, RDF_TYPE, HG.Viewpoint, g),
+            Quad(vp, HG.sequence, Literal(i), g), Quad(vp, HG.reached, Literal(v.reached), g),
+            Quad(vp, HG.x, Literal(float(v.position[0])), g),
+            Quad(vp, HG.y, Literal(float(v.position[1])), g),
+            Quad(vp, HG.z, Literal(float(v.position[2])), g),
+        ]
+    if record.looked is not None:
+        region = NamedNode(f"{execution.value}/region")
+        q += [
+            Quad(execution, HG.lookedAt, region, g), Quad(region, RDF_TYPE, HG.LookedRegion, g),
+            Quad(region, HG.zMin, Literal(float(record.looked[0])), g),
+            Quad(region, HG.zMax, Literal(float(record.looked[1])), g),
+            Quad(region, HG.foundEmpty, Literal(bool(record.found_empty)), g),
+        ]
+    for d, (det, k) in zip(record.detections, detections, strict=True):
+        result = NamedNode(det.value + "/result")
+        q += [
+            Quad(det, RDF_TYPE, HG.TrussDetection, g), Quad(det, RDF_TYPE, SOSA.Observation, g),
+            Quad(det, PROV.wasGeneratedBy, execution, g), Quad(det, HG.sequence, Literal(k), g),
+            Quad(det, SOSA.madeBySensor, CAMERA, g),
+            Quad(det, SOSA.hasFeatureOfInterest, TOM.Truss, g),
+            Quad(det, SOSA.hasResult, result, g), Quad(det, SOSA.phenomenonTime, ended, g),
+            Quad(det, HG.tomatoCount, Literal(int(d.tomatoes)), g),
+            Quad(result, RDF_TYPE, HG.GeometricConnection, g),
+            Quad(result, HG.source, ROBOT_FRAME, g), Quad(result, HG.target, det, g),
+            Quad(result, HG.expressedIn, ROBOT_FRAME, g),
+            Quad(result, HG.x, Literal(float(d.position[0])), g),
+            Quad(result, HG.y, Literal(float(d.position[1])), g),
+            Quad(result, HG.z, Literal(float(d.position[2])), g),
+            Quad(result, HG.spread, Literal(float(d.spread)), g),
+        ]
+        if d.reobserves is not None:
+            q.append(Quad(det, HG.reobserves, d.reobserves, g))
+    return q
+
+
+class Measurements(PriorGraphs):
+    """Tasks in the index graph, and one measurement graph per skill execution.
+
+    Attributes:
+        max_extent: measurements farther than this from the robot base (m) are rejected.
+    """
+
+    max_extent: float = 10.0
+
+    def start_task(self, plant: str, description: str = "") -> NamedNode:
+        """Start a task (episode) about ``plant``: a fresh IRI in the hypothesis index graph."""
+        self.require_plant(plant)
+        task = NamedNode(f"{RUN_BASE}{uuid.uuid4().hex[:16]}")
+        self._write(task_quads(task, plant, description, now()))
+        return task
+
+    def write_execution(
+        self, task: NamedNode, record: ExecutionRecord
+    ) -> tuple[NamedNode, list[NamedNode]]:
+        """Write one skill execution as its own measurement graph (SOSA + PROV).
+
+        Every measurement is checked first; on a bad one nothing is written.
+
+        Returns:
+            The execution IRI and the IRIs of its truss detections, in order.
+
+        Raises:
+            MeasurementError: a non-finite or out-of-frame detection or viewpoint.
+        """
+        check_execution(record, self.max_extent)
+        execution, n = self._mint(task, "execution")
+        detections = [self._mint(task, "detection") for _ in record.detections]
+        self._write(execution_quads(task, execution, n, record, now(), detections=detections))
+        return execution, [det for det, _ in detections]
+
+    # --- reading a task's measurement graphs -------------------------------------------------
+
+    def task_graphs(self, task: NamedNode) -> list[NamedNode]:
+        """The measurement graphs of ``task``, which the other task queries are scoped to."""
+        return [node(r, "execution") for r in self.select("select_task_graphs", {"task": task})]
+
+    def _task_select(self, query: str, task: NamedNode,
+                     graphs: Sequence[NamedNode] | None = None) -> list[Row]:
+        graphs = self.task_graphs(task) if graphs is None else graphs
+        if not graphs:
+            return []
+        return self.select(query, {"task": task}, named_graphs=graphs)
+
+    def detections(self, task: NamedNode, *, reobservations: bool = False,
+                   graphs: Sequence[NamedNode] | None = None) -> list[Detection]:
+        """The truss detections of ``task``, in the order they were made.
+
+        Args:
+            reobservations: also return detections that re-observe an earlier one.
+            graphs: the task's measurement graphs, if known (else they are queried first).
+        """
+        graphs = self.task_graphs(task) if graphs is None else graphs
+        rows = self._task_select("select_detections", task, graphs)
+        if reobservations:
+            rows += self._task_select("select_reobservations", task, graphs)
+            rows.sort(key=lambda r: integer(r, "sequence"))
+        return [
+            Detection(
+                iri=node(r, "detection"), execution=node(r, "execution"),
+                sequence=integer(r, "sequence"),
+                position=(real(r, "x"), real(r, "y"), real(r, "z")),
+                spread=optional_float(r, "spread") or 0.0,
+                tomatoes=int(optional_float(r, "tomatoes") or 0),
+            )
+            for r in rows
+        ]
+
+    def executions(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
+                   ) -> list[ExecutionInfo]:
+        """The skill executions of ``task``, in order (``graphs``: its task graphs, if known)."""
+        out = []
+        for r in self._task_select("select_executions", task, graphs):
+            events = r.get("events")
+            out.append(ExecutionInfo(
+                iri=node(r, "execution"), sequence=integer(r, "sequence"),
+                skill=node(r, "skill"),
+                events=tuple(events.value.split()) if isinstance(events, Literal) else (),
+                viewpoints=integer(r, "viewpoints"), reached=integer(r, "reached"),
+                hypothesis=optional_node(r, "hypothesis"), target=optional_node(r, "truss"),
+            ))
+        return out
+
+    def executed_skills(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
+                        ) -> list[NamedNode]:
+        """The skills ``task`` has run."""
+        return [node(r, "skill") for r in self._task_select("select_executed_skills", task, graphs)]
+
+    def looked_regions(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
+                       ) -> list[LookedRegion]:
+        """The regions targeted looks of ``task`` covered (plant frame heights)."""
+        rows = self._task_select("select_looked_regions", task, graphs)
+        return [LookedRegion(node(r, "region"), node(r, "execution"), real(r, "zMin"),
+                             real(r, "zMax"), flag(r, "empty"))
+                for r in rows]
