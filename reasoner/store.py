@@ -181,16 +181,6 @@ class LocalStore:
         data = self._store.dump(format=fmt)
         return data if data is not None else b""
 
-    def update(self, update: str) -> None:
-        """Run a SPARQL UPDATE (used by ``hypograph load`` of update files and by tests)."""
-        try:
-            self._store.update(update)
-        except SyntaxError as error:
-            raise QueryError(f"SPARQL syntax error: {error}") from None
-
-    def __len__(self) -> int:
-        return len(self._store)
-
     def close(self) -> None:
         if self.path is not None:
             self._store.flush()
@@ -312,10 +302,6 @@ class RemoteStore:
     def insert(self, quads: Sequence[ox.Quad]) -> None:
         if quads:
             self._post("update", [("update", insert_data(quads))], "*/*")
-
-    def update(self, update: str) -> None:
-        """Run a SPARQL UPDATE on the endpoint (one transaction on ``oxigraph serve``)."""
-        self._post("update", [("update", update)], "*/*")
 
     def drop_graph(self, graph: ox.NamedNode) -> None:
         self._post("update", [("update", f"DROP SILENT GRAPH {graph}")], "*/*")

@@ -110,11 +110,6 @@ def localisation_graph(plant: str) -> NamedNode:
     return NamedNode(f"{_GRAPH}localisation/{plant}")
 
 
-def execution_graph(execution: NamedNode) -> NamedNode:
-    """The measurement graph of one skill execution (named after the execution)."""
-    return execution
-
-
 def local_name(iri: NamedNode | str) -> str:
     """The part of an IRI after its last ``/`` or ``#`` (``…/plant/p1/truss2`` → ``truss2``)."""
     value = iri.value if isinstance(iri, NamedNode) else iri
