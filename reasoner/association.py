@@ -13,12 +13,11 @@ import logging
 import time
 from dataclasses import dataclass, field
 
-import clingo
 from pyoxigraph import NamedNode
 
 from reasoner.records import HypothesisRecord
 from reasoner.resources import rule_file
-from reasoner.rule_engine import atoms, fact, solve
+from reasoner.rule_engine import Fact, atoms, fact, solve
 from reasoner.world_model import WorldModel
 
 _log = logging.getLogger("hypograph")
@@ -34,7 +33,8 @@ class AssociationOutcome:
     """What one association produced.
 
     Attributes:
-        family: the new family, or None when no consistent matching exists.
+        family: the new family; it holds no hypothesis when no matching is consistent with the
+            detections and the evidence (the rules then see a family with none possible).
         hypotheses: the hypothesis IRIs of the family, in order.
         records: the matchings written, in the same order.
         bound_reached: the enumeration stopped at ``max_hypotheses``.
@@ -42,7 +42,7 @@ class AssociationOutcome:
         rules: ground rules of the association program, when statistics were asked for.
     """
 
-    family: NamedNode | None
+    family: NamedNode
     hypotheses: list[NamedNode] = field(default_factory=list)
     records: list[HypothesisRecord] = field(default_factory=list)
     bound_reached: bool = False
@@ -51,7 +51,8 @@ class AssociationOutcome:
 
     @property
     def consistent(self) -> bool:
-        return self.family is not None
+        """Whether some matching is consistent (the family holds a hypothesis)."""
+        return bool(self.hypotheses)
 
 
 class Associator:
@@ -78,9 +79,9 @@ class Associator:
         self.tolerance = tolerance
         self.tomato_tolerance = tomato_tolerance
         self.max_hypotheses = max_hypotheses
-        self._model: list[clingo.Symbol] | None = None
+        self._model: list[Fact] | None = None
 
-    def model_facts(self) -> list[clingo.Symbol]:
+    def model_facts(self) -> list[Fact]:
         """truss/2, abs_range/3, radial_range/3, tomato_range/3, spacing/4 and the tolerances.
 
         Read once per associator: the prior knowledge does not change during a task.
@@ -89,7 +90,7 @@ class Associator:
             self._model = self._query_model_facts()
         return self._model
 
-    def _query_model_facts(self) -> list[clingo.Symbol]:
+    def _query_model_facts(self) -> list[Fact]:
         facts = [fact("tolerance", mm(self.tolerance)),
                  fact("tomato_tolerance", self.tomato_tolerance)]
         for t in self.wm.trusses(self.plant):
@@ -104,7 +105,7 @@ class Associator:
                   for s in self.wm.spacings(self.plant)]
         return facts
 
-    def detection_facts(self, task: NamedNode) -> tuple[list[clingo.Symbol], list[NamedNode]]:
+    def detection_facts(self, task: NamedNode) -> tuple[list[Fact], list[NamedNode]]:
         """detection/3 (height above the stem base, distance from the stem axis) and tomatoes/2."""
         detections = self.wm.detections(task)
         if not detections:
@@ -115,10 +116,11 @@ class Associator:
         facts += [fact("tomatoes", d.iri.value, d.tomatoes) for d in detections if d.tomatoes > 0]
         return facts, [d.iri for d in detections]
 
-    def evidence_facts(self, task: NamedNode) -> list[clingo.Symbol]:
-        """empty/3 for every region a targeted look saw empty."""
-        return [fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max))
-                for r in self.wm.looked_regions(task) if r.empty]
+    def evidence_facts(self, task: NamedNode) -> tuple[list[Fact], list[NamedNode]]:
+        """empty/3 for every region a targeted look saw empty, and the regions."""
+        regions = [r for r in self.wm.looked_regions(task) if r.empty]
+        return ([fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max)) for r in regions],
+                [r.iri for r in regions])
 
     def associate(
         self,
@@ -128,16 +130,22 @@ class Associator:
         decision: NamedNode | None = None,
         statistics: bool = False,
     ) -> AssociationOutcome:
-        """Match every detection of ``task`` and write the optimal matchings as a new family."""
+        """Match every detection of ``task`` and write the optimal matchings as a new family.
+
+        The family is derived from the detections and the empty regions it was matched with
+        (``prov:wasDerivedFrom``); with no consistent matching it holds no hypothesis.
+        """
         start = time.perf_counter()
         model = self.model_facts()
         detections, iris = self.detection_facts(task)
-        evidence = self.evidence_facts(task)
+        evidence, regions = self.evidence_facts(task)
         result = solve([rule_file("association")], [*model, *detections, *evidence],
                        optimal_only=True, max_models=self.max_hypotheses + 1,
                        statistics=statistics)
         if not result.models:
-            return AssociationOutcome(None, seconds=time.perf_counter() - start,
+            family, _ = self.wm.write_family(task, [], derived_from=[*iris, *regions],
+                                             revises=revises, decision=decision)
+            return AssociationOutcome(family, seconds=time.perf_counter() - start,
                                       rules=result.stats.rules)
         bound = len(result.models) > self.max_hypotheses
         if bound:
@@ -161,15 +169,15 @@ class Associator:
             )
             for i, (assign, outliers) in enumerate(matchings)
         ]
-        family, hypotheses = self.wm.write_family(task, records, derived_from=iris,
+        family, hypotheses = self.wm.write_family(task, records, derived_from=[*iris, *regions],
                                                   revises=revises, decision=decision)
         return AssociationOutcome(family, hypotheses, records, bound,
                                   time.perf_counter() - start, result.stats.rules)
 
     @staticmethod
     def _predictions(
-        model: list[clingo.Symbol],
-        detections: list[clingo.Symbol],
+        model: list[Fact],
+        detections: list[Fact],
         matchings: list[dict[str, str]],
     ) -> list[dict[str, tuple[int, int]]]:
         """Where each matching expects the trusses it leaves missing (mm), via prediction.lp.

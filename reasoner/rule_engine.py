@@ -38,6 +38,12 @@ Term = int | str | clingo.Symbol
 Value = int | str
 """An atom argument read back: Number as ``int``, String or constant as ``str``."""
 
+Fact = clingo.Symbol
+"""A fact handed to the rules, or an atom of an answer set (build one with :func:`fact`)."""
+
+AnswerSet = frozenset[clingo.Symbol]
+"""The shown atoms of one answer set (read them with :func:`atoms`)."""
+
 # Messages that mean rules were read or grounded other than written; they fail the run.
 _FATAL = frozenset({clingo.MessageCode.AtomUndefined, clingo.MessageCode.OperationUndefined})
 
@@ -98,6 +104,16 @@ def term(value: Term) -> clingo.Symbol:
     raise TypeError(
         f"a fact argument must be int, str or clingo.Symbol, not {type(value).__name__}"
     )
+
+
+def constant(name: str) -> Fact:
+    """The symbolic constant ``name`` (``region_scan``), as opposed to the string ``"name"``.
+
+    Example:
+        >>> str(fact("capability", "https://x/skill/a", constant("region_scan")))
+        'capability("https://x/skill/a",region_scan)'
+    """
+    return clingo.Function(name)
 
 
 def fact(name: str, *args: Term) -> clingo.Symbol:

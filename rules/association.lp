@@ -27,7 +27,8 @@
 % Output
 %   assign(D, T)              detection D is model truss T.
 %   outlier(D)                detection D is no model truss (another plant, a false positive).
-%   missing(T)                no detection is model truss T.
+%   missing(T)                no detection is model truss T (shown for people running the file;
+%                             the world model stores the matching, missing trusses are derived).
 %
 % Semantics
 %   - D is a candidate for T if Z is in abs_range(T) +- Tol and, if T has one, R is in
@@ -40,20 +41,22 @@
 %   - The predicted range of a missing truss T under a matching is the one prediction.lp computes:
 %       [max(abs Lo, z(Dk) + gap Lo(Tk, T), z(Dm) - gap Hi(T, Tm)) - Tol,
 %        min(abs Hi, z(Dk) + gap Hi(Tk, T), z(Dm) - gap Lo(T, Tm)) + Tol]
-%     over the matched trusses Tk below and Tm above T. A matching is forbidden if that range is
-%     empty (Lo > Hi) or lies inside an empty(E, ELo, EHi) region (ELo <= Lo, Hi <= EHi).
+%     over the matched trusses Tk below and Tm above T (matching.lp states it once). A matching
+%     is forbidden if that range is empty (Lo > Hi) or lies inside an empty(E, ELo, EHi) region
+%     (ELo <= Lo, Hi <= EHi; evidence.lp states it once).
 %   - Minimise the number of outliers.
 %
 % Why the predicted range is no output here: an exact max/min over every matched neighbour,
 % grounded for every possible matching, costs hundreds of thousands of ground rules at 20
 % trusses. The two forbidding conditions need only comparisons with single bounds, which ground
-% linearly; prediction.lp then computes the ranges of the hypotheses, whose matching is a fact.
+% linearly (evidence.lp tests each bound on its own); prediction.lp then computes the ranges of
+% the hypotheses, whose matching is a fact.
 
 #include "geometry.lp".
+#include "matching.lp".
+#include "evidence.lp".
 
 #defined radial_range/3.
-#defined detection/3.
-#defined empty/3.
 #defined tomato_range/3.
 #defined tomatoes/2.
 #defined tomato_tolerance/1.
@@ -98,23 +101,17 @@ conflict(D1, T1, D2, T2) :-
 :- conflict(D1, T1, D2, T2), assign(D1, T1), assign(D2, T2).
 
 matched(D) :- assign(D, _).
-found(T) :- assign(_, T).
 outlier(D) :- detection(D, _, _), not matched(D).
-missing(T) :- truss(T, _), not found(T).
 
 % --- Negative evidence -----------------------------------------------------------------------
 % The predicted range of missing T is its window cut by the range each matched detection implies
-% for T (reach/4). It lies inside [ELo, EHi] iff some lower bound reaches ELo and some upper
-% bound stays within EHi.
+% for T (matching.lp: range_lo/range_hi); it may not lie inside a region seen empty (evidence.lp).
 
-lo_inside(T, E) :- empty(E, ELo, _), window(T, W, _), W >= ELo.
-lo_inside(T, E) :-
-    empty(E, ELo, _), assign(D, Tk), reach(Tk, T, L, _), detection(D, Z, _), Z + L >= ELo.
-hi_inside(T, E) :- empty(E, _, EHi), window(T, _, W), W <= EHi.
-hi_inside(T, E) :-
-    empty(E, _, EHi), assign(D, Tk), reach(Tk, T, _, U), detection(D, Z, _), Z + U <= EHi.
+hypothesis(matching, matching).
+assoc(matching, D, T) :- assign(D, T).
+missing(T) :- missing(matching, T).
 
-:- missing(T), window(T, _, _), lo_inside(T, E), hi_inside(T, E).
+:- missing(T), window(T, _, _), inside((matching, T), E), empty(E, _, _).
 
 #minimize { 1, D : outlier(D) }.
 

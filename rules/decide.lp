@@ -1,16 +1,20 @@
-% decide.lp - one decision of the query machine: hypotheses, then task, then skill plan.
+% decide.lp - one decision of the query machine: hypotheses, whether to match again, the task,
+% and the skill plan.
 %
-%   clingo decide.lp FACTS.lp 1
+%   clingo decide.lp FACTS.lp
 %
-% Input and output: those of the three parts. One answer set per candidate world (true/1 of
-% hypotheses.lp); every other output is the same in all of them, so one answer set suffices.
+% Input and output: those of the four parts. Deterministic: one answer set. The query machine
+% acts on it in this order: record refuted/3; if associate, match the detections again; if done,
+% conclude done_with/1; if undetermined, stop; else run next/1 or next/3 at its target/4.
 %
-% The parts compose without a loop through negation: task.lp derives done from concluded/1 and
-% assoc/3 only, never from skill_left; skill_plan.lp plans only when "not done"; then task.lp
-% reads skill_left to tell continue from undetermined. Strata: hypotheses -> done -> plan ->
-% skill_left -> continue / undetermined. Keep it so: a rule that derives done (or concluded)
-% from plan/skill_left would make the decision depend on itself.
+% The parts compose without a loop through negation: update.lp derives associate from facts and
+% no_consistent/1 only; task.lp derives done from concluded/1, assoc/3 and associate, never from
+% skill_left; skill_plan.lp plans only when "not done" and "not associate"; then task.lp reads
+% skill_left to tell continue from undetermined. Strata: hypotheses -> associate -> done -> plan
+% -> skill_left -> continue / undetermined. Keep it so: a rule that derives done (or
+% concluded) from plan/skill_left would make the decision depend on itself.
 
 #include "hypotheses.lp".
+#include "update.lp".
 #include "task.lp".
 #include "skill_plan.lp".

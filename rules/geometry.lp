@@ -1,8 +1,8 @@
 % geometry.lp - the plant model as height windows and reaches, shared by association and
 % prediction.
 %
-% A library part: #included by association.lp and prediction.lp, with no #show of its own (run
-% alone, clingo prints every atom). All lengths are integers in millimetres; the tolerance is
+% A library part: #included by association.lp, prediction.lp and matching.lp, with no #show of
+% its own (run alone, clingo prints every atom). All lengths are integers in millimetres; the tolerance is
 % added here once, so the including files compare heights without it.
 %
 % Input
@@ -22,6 +22,7 @@
 %                             gap(T1, T2) widened by Tol, or its mirror when T2 is below T1.
 
 #defined spacing/4.
+#defined abs_range/3.
 #defined tolerance/1.
 
 tol(Tol) :- Tol = #max { X : tolerance(X) ; 0 }.

@@ -18,25 +18,18 @@
 %   assoc(H, D, T)            optional: under H, detection D is model truss T.
 %
 % Output
-%   missing(H, T)             H associates no detection with T.
 %   predicted(H, T, Lo, Hi)   under H, missing T's centre lies in [Lo, Hi] above the stem base:
 %       Lo = max(abs Lo, z(Dk) + gap Lo(Tk, T), z(Dm) - gap Hi(T, Tm)) - Tol
 %       Hi = min(abs Hi, z(Dk) + gap Hi(Tk, T), z(Dm) - gap Lo(T, Tm)) + Tol
-%     over the trusses Tk below and Tm above T that H associates with detections Dk, Dm.
+%     over the trusses Tk below and Tm above T that H associates with detections Dk, Dm
+%     (matching.lp: T is missing under H, and the bounds of its range).
 %     Lo > Hi marks a hypothesis the model cannot explain; association.lp never proposes one.
 
 #include "geometry.lp".
+#include "matching.lp".
 
-#defined detection/3.
-#defined assoc/3.
-
-found(H, T) :- assoc(H, _, T).
-missing(H, T) :- hypothesis(H, _), truss(T, _), not found(H, T).
-
-% T's window cut by the range each associated detection implies for T (geometry.lp: reach/4).
+% T's window cut by the range each associated detection implies for T (matching.lp).
 predicted(H, T, Lo, Hi) :- missing(H, T), window(T, _, _),
-    Lo = #max { W : window(T, W, _) ; Z + L, D : assoc(H, D, Tk), reach(Tk, T, L, _), detection(D, Z, _) },
-    Hi = #min { W : window(T, _, W) ; Z + U, D : assoc(H, D, Tk), reach(Tk, T, _, U), detection(D, Z, _) }.
+    Lo = #max { V : range_lo((H, T), V) }, Hi = #min { V : range_hi((H, T), V) }.
 
-#show missing/2.
 #show predicted/4.

@@ -2,7 +2,7 @@
 %
 % The task: localise every model truss below the leaf-removal level. It is done when one
 % hypothesis is concluded (the only possible one of its family) and associates a detection with
-% every required truss.
+% every required truss, and no detection or evidence waits to be matched (update.lp).
 %
 %   clingo task.lp FACTS.lp
 %
@@ -10,32 +10,31 @@
 %   required(T)               model truss T lies below the leaf-removal level.
 %   concluded(H)              optional: H is the only possible hypothesis of its family.
 %   assoc(H, D, T)            optional: under H, detection D is model truss T.
-%   possible(H)               optional: H is not refuted (not needed here).
-%   hypothesis(H, F)          optional: H belongs to family F (not needed here).
+%   associate                 optional: the detections must be matched again first (update.lp).
 %   skill_left                optional: a skill is planned (skill_plan.lp).
 %
 % Output
 %   done_with(H)              concluded H associates every required truss.
 %   done                      the task is done.
-%   continue                  not done, and a skill is left to run.
-%   undetermined              not done, and no skill is left: the episode ends without a
+%   continue                  not done, and there is something to do: associate or run a skill.
+%   undetermined              not done, and nothing left to do: the episode ends without a
 %                             conclusion.
 %
 % done does not depend on skill_left, so skill_plan.lp may test "not done" (see decide.lp).
 
 #defined concluded/1.
 #defined assoc/3.
-#defined possible/1.
-#defined hypothesis/2.
+#defined associate/0.
 #defined skill_left/0.
 
 covers(H, T) :- assoc(H, _, T).
 lacks(H) :- concluded(H), required(T), not covers(H, T).
-done_with(H) :- concluded(H), not lacks(H).
+done_with(H) :- concluded(H), not lacks(H), not associate.
 done :- done_with(_).
 
+continue :- not done, associate.
 continue :- not done, skill_left.
-undetermined :- not done, not skill_left.
+undetermined :- not done, not associate, not skill_left.
 
 #show done/0.
 #show done_with/1.

@@ -3,8 +3,8 @@
 %
 %   clingo rules/prediction.lp rules/examples/three_truss_two_hypotheses.lp
 %
-% prints missing(h1,truss3) predicted(h1,truss3,825,965)
-%        missing(h2,truss1) predicted(h2,truss1,280,305)
+% prints predicted(h1,truss3,825,965)
+%        predicted(h2,truss1,280,305)
 #include "three_truss_two_detections.lp".
 hypothesis(h1, f1).  assoc(h1, d1, truss1).  assoc(h1, d2, truss2).
 hypothesis(h2, f1).  assoc(h2, d1, truss2).  assoc(h2, d2, truss3).

@@ -59,5 +59,11 @@ def test_evidence_that_rules_out_every_matching_gives_no_consistent_hypothesis()
     wm.write_execution(task, ExecutionRecord(skill=SKILL_B, looked=(0.25, 0.50), found_empty=True,
                                              events=["nothing_seen"]))
     outcome = Associator(wm, "three_truss").associate(task)
-    assert not outcome.consistent and outcome.family is None and outcome.hypotheses == []
+    assert not outcome.consistent and outcome.hypotheses == []
     assert wm.hypotheses(task) == []
+    # the family is written all the same, derived from the evidence it was matched with, so the
+    # rules see that nothing is consistent (and do not match again without new evidence)
+    current = wm.current_family(task)
+    assert current is not None and current.iri == outcome.family
+    (region,) = [r.iri for r in wm.looked_regions(task)]
+    assert current.derived_from == (region,)

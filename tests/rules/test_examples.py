@@ -31,10 +31,7 @@ CASES = [
         "three_truss_two_hypotheses",
         False,
         {
-            answer(
-                "missing(h1,truss3) predicted(h1,truss3,825,965) "
-                "missing(h2,truss1) predicted(h2,truss1,280,305)"
-            )
+            answer("predicted(h1,truss3,825,965) predicted(h2,truss1,280,305)")
         },
         id="prediction-of-the-two-hypotheses",
     ),
@@ -56,17 +53,18 @@ def test_example(
         (
             "decide_after_scan",
             "continue plan(skill_b,h1,truss3) plan(skill_b,h2,truss1) "
-            "target(h1,truss3,825,965) target(h2,truss1,280,305)",
+            "target(h1,truss3,825,965) target(h2,truss1,280,305) next(skill_b,h2,truss1)",
         ),
         (
             "decide_after_empty_look",
-            "refuted(h2,look1,truss1) concluded(h1) continue plan(skill_b,h1,truss3)",
+            "refuted(h2,look1,truss1) concluded(h1) continue plan(skill_b,h1,truss3) "
+            "next(skill_b,h1,truss3)",
         ),
     ],
 )
 def test_decide_example(example: str, expected: str) -> None:
-    result = solve([rule_file("decide"), EXAMPLES / f"{example}.lp"], [], max_models=1)
-    assert result.messages == []
+    result = solve([rule_file("decide"), EXAMPLES / f"{example}.lp"], [])
+    assert result.messages == [] and len(result.models) == 1
     assert answer(expected) <= set(map(str, result.models[0]))
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from rule_cases import answer, answers, run
 
-# (plant, facts, expected missing/2 and predicted/4 atoms of the one answer set)
+# (plant, facts, expected predicted/4 atoms of the one answer set)
 CASES = [
     pytest.param(
         "three_truss",
@@ -13,8 +13,8 @@ CASES = [
         "hypothesis(h1, f1). assoc(h1, d1, truss1). assoc(h1, d2, truss2). "
         "hypothesis(h2, f1). assoc(h2, d1, truss2). assoc(h2, d2, truss3).",
         answer(
-            "missing(h1,truss3) predicted(h1,truss3,825,965) "
-            "missing(h2,truss1) predicted(h2,truss1,280,305)"
+            "predicted(h1,truss3,825,965) "
+            "predicted(h2,truss1,280,305)"
         ),
         id="each-hypothesis-predicts-its-own-missing-truss",
     ),
@@ -22,9 +22,9 @@ CASES = [
         "three_truss",
         "hypothesis(h0, f0).",
         answer(
-            "missing(h0,truss1) predicted(h0,truss1,280,470) "
-            "missing(h0,truss2) predicted(h0,truss2,460,750) "
-            "missing(h0,truss3) predicted(h0,truss3,640,1030)"
+            "predicted(h0,truss1,280,470) "
+            "predicted(h0,truss2,460,750) "
+            "predicted(h0,truss3,640,1030)"
         ),
         id="without-associations-the-absolute-range-widened-by-the-tolerance",
     ),
@@ -32,7 +32,7 @@ CASES = [
         "three_truss",
         "detection(d1, 375, 80). detection(d3, 835, 80). "
         "hypothesis(h, f). assoc(h, d1, truss1). assoc(h, d3, truss3).",
-        answer("missing(h,truss2) predicted(h,truss2,535,675)"),
+        answer("predicted(h,truss2,535,675)"),
         # max(480, 375 + 180, 835 - 280) - 20 and min(730, 375 + 280, 835 - 180) + 20
         id="neighbours-below-and-above-narrow-the-range",
     ),
@@ -40,14 +40,14 @@ CASES = [
         "four_truss",
         "detection(d1, 410, 80). detection(d2, 570, 80). detection(d3, 750, 80). "
         "hypothesis(h, f). assoc(h, d1, truss1). assoc(h, d2, truss2). assoc(h, d3, truss3).",
-        answer("missing(h,truss4) predicted(h,truss4,930,1050)"),
+        answer("predicted(h,truss4,930,1050)"),
         # The lowest truss bounds truss4 from below most: 410 + 540 - 20 > 750 + 180 - 20.
         id="every-associated-truss-counts-not-only-the-nearest",
     ),
     pytest.param(
         None,
         "truss(t1, 1). abs_range(t1, 300, 450). hypothesis(h, f).",
-        answer("missing(h,t1) predicted(h,t1,300,450)"),
+        answer("predicted(h,t1,300,450)"),
         id="tolerance-defaults-to-zero",
     ),
     pytest.param(

@@ -26,5 +26,6 @@ def test_association_prints_both_optimal_hypotheses_from_a_shell() -> None:
 
 def test_decide_plans_a_targeted_look_per_open_hypothesis_from_a_shell() -> None:
     rules = rules_dir()
-    out = _clingo(str(rules / "decide.lp"), str(rules / "examples" / "decide_after_scan.lp"), "1")
+    out = _clingo(str(rules / "decide.lp"), str(rules / "examples" / "decide_after_scan.lp"))
     assert "plan(skill_b,h1,truss3)" in out and "plan(skill_b,h2,truss1)" in out
+    assert "next(skill_b,h2,truss1)" in out

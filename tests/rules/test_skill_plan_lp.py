@@ -1,4 +1,5 @@
-"""skill_plan.lp: Algorithm 2 - scan the region first, then look where each hypothesis says."""
+"""skill_plan.lp: Algorithm 2 - scan the region first, then look where each hypothesis says,
+the lowest missing truss first."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from rule_cases import answer, answers, run
 SKILLS = (
     "skill(scan). capability(scan, region_scan). "
     "skill(look). capability(look, targeted_look). "
+    "truss(truss1, 1). truss(truss2, 2). truss(truss3, 3). "
     "required(truss1). required(truss2). required(truss3). "
 )
 HYPOTHESES = (
@@ -18,17 +20,17 @@ HYPOTHESES = (
 )
 BOTH_LOOKS = (
     "plan(look,h1,truss3) target(h1,truss3,825,965) "
-    "plan(look,h2,truss1) target(h2,truss1,280,305) skill_left"
+    "plan(look,h2,truss1) target(h2,truss1,280,305) skill_left next(look,h2,truss1)"
 )
 
 # (facts, the one answer set)
 CASES = [
-    pytest.param(SKILLS, "plan(scan) skill_left", id="region-scan-first"),
+    pytest.param(SKILLS, "plan(scan) skill_left next(scan)", id="region-scan-first"),
     pytest.param(SKILLS + "executed(scan).", "", id="region-scan-only-once"),
     pytest.param(
         SKILLS + "executed(scan). " + HYPOTHESES,
         BOTH_LOOKS,
-        id="targeted-look-per-hypothesis-and-missing-truss",
+        id="targeted-look-per-hypothesis-and-missing-truss-lowest-first",
     ),
     pytest.param(
         SKILLS + HYPOTHESES,
@@ -36,33 +38,42 @@ CASES = [
         id="no-region-scan-once-something-is-associated",
     ),
     pytest.param(
-        SKILLS + "executed(scan). executed(look). looked(look1, 260, 320). " + HYPOTHESES,
-        "plan(look,h1,truss3) target(h1,truss3,825,965) skill_left",
+        SKILLS + "executed(scan). looked_at(h2, truss1). " + HYPOTHESES,
+        "plan(look,h1,truss3) target(h1,truss3,825,965) skill_left next(look,h1,truss3)",
         id="look-not-repeated-once-aimed-at-the-prediction",
     ),
     pytest.param(
-        SKILLS + "executed(scan). looked(look1, 290, 320). " + HYPOTHESES,
-        BOTH_LOOKS,
-        id="look-aimed-at-part-of-the-prediction-does-not-count",
-    ),
-    pytest.param(
         SKILLS + "executed(scan). " + HYPOTHESES.replace("possible(h2). ", ""),
-        "plan(look,h1,truss3) target(h1,truss3,825,965) skill_left",
+        "plan(look,h1,truss3) target(h1,truss3,825,965) skill_left next(look,h1,truss3)",
         id="no-look-for-a-refuted-hypothesis",
     ),
     pytest.param(
-        SKILLS.replace("required(truss3). ", "") + "executed(scan). " + HYPOTHESES,
-        "plan(look,h2,truss1) target(h2,truss1,280,305) skill_left",
+        SKILLS.replace("required(truss1). ", "") + "executed(scan). " + HYPOTHESES,
+        "plan(look,h1,truss3) target(h1,truss3,825,965) skill_left next(look,h1,truss3)",
         id="no-look-for-a-truss-above-the-leaf-removal-level",
     ),
     pytest.param(
-        "skill(scan). capability(scan, region_scan). required(truss1). executed(scan). "
-        + HYPOTHESES,
+        SKILLS + "executed(scan). possible(g1). missing(g1, truss1). "
+        "predicted(g1, truss1, 300, 360). possible(g2). missing(g2, truss1). "
+        "predicted(g2, truss1, 380, 440).",
+        "plan(look,g1,truss1) target(g1,truss1,300,360) plan(look,g2,truss1) "
+        "target(g2,truss1,380,440) skill_left next(look,g1,truss1)",
+        id="same-truss-under-two-hypotheses-the-first-hypothesis-by-name",
+    ),
+    pytest.param(
+        "skill(scan). capability(scan, region_scan). truss(truss1, 1). required(truss1). "
+        "executed(scan). " + HYPOTHESES,
         "",
         id="no-look-without-a-targeted-look-skill",
     ),
     pytest.param(SKILLS + HYPOTHESES + "done.", "", id="nothing-when-done"),
     pytest.param(SKILLS + "done.", "", id="not-even-a-scan-when-done"),
+    pytest.param(SKILLS + "associate.", "", id="nothing-while-the-detections-wait-to-be-matched"),
+    pytest.param(
+        SKILLS + "skill(scan2). capability(scan2, region_scan).",
+        "plan(scan) plan(scan2) skill_left next(scan)",
+        id="of-two-region-scans-the-first-by-name",
+    ),
 ]
 
 

@@ -38,6 +38,12 @@ CASES = [
     ),
     pytest.param(REQUIRED, "undetermined", id="nothing-at-all-is-undetermined"),
     pytest.param(REQUIRED + "skill_left.", "continue", id="nothing-yet-but-a-skill-left-goes-on"),
+    pytest.param(
+        REQUIRED + ALL_THREE + "concluded(h1). associate.",
+        "continue",
+        id="not-done-while-detections-wait-to-be-matched",
+    ),
+    pytest.param(REQUIRED + "associate.", "continue", id="matching-again-is-something-left-to-do"),
 ]
 
 

@@ -1,0 +1,40 @@
+"""reobservation.lp: which new detections are a truss seen again."""
+
+from __future__ import annotations
+
+import pytest
+from rule_cases import answer, answers, run
+
+RADIUS = "reobserve_radius(60). "
+
+# (facts, the reobserves/2 atoms of the one answer set)
+CASES = [
+    pytest.param(RADIUS + "known(k1, 870, 0, 360, 8). new(d1, 872, 5, 362, 7).",
+                 "reobserves(d1,k1)", id="same-place-same-size-is-seen-again"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 360, 8). new(d1, 870, 0, 420, 8).",
+                 "", id="sixty-millimetres-away-is-another-truss"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 360, 8). new(d1, 870, 0, 419, 8).",
+                 "reobserves(d1,k1)", id="just-inside-the-radius"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 360, 8). new(d1, 870, 40, 360, 8). "
+                 "known(k2, 870, 30, 360, 8).",
+                 "reobserves(d1,k2)", id="the-closest-earlier-detection"),
+    pytest.param(RADIUS + "known(k2, 870, 0, 360, 8). known(k1, 870, 0, 380, 8). "
+                 "new(d1, 870, 0, 370, 8).",
+                 "reobserves(d1,k1)", id="equally-close-the-first-by-name"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 16). new(d1, 870, 0, 590, 8).",
+                 "", id="half-the-tomatoes-is-one-of-two-merged-trusses-not-the-same"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). new(d1, 870, 0, 590, 7).",
+                 "reobserves(d1,k1)", id="three-tomatoes-apart-is-the-same-size"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). new(d1, 870, 0, 590, 8).",
+                 "", id="four-tomatoes-apart-in-small-clusters-is-not"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 20). new(d1, 870, 0, 590, 13).",
+                 "reobserves(d1,k1)", id="thirty-five-percent-of-the-larger-is-the-same-size"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 20). new(d1, 870, 0, 590, 12).",
+                 "", id="forty-percent-of-the-larger-is-not"),
+    pytest.param(RADIUS + "new(d1, 870, 0, 590, 8).", "", id="nothing-known-nothing-seen-again"),
+]
+
+
+@pytest.mark.parametrize(("facts", "expected"), CASES)
+def test_reobservation(facts: str, expected: str) -> None:
+    assert answers(run("reobservation", None, facts)) == {answer(expected)}
