@@ -23,7 +23,7 @@ from pathlib import Path
 
 import pyoxigraph as ox
 
-from reasoner.errors import HypographError, InputError, QueryError
+from reasoner.errors import HypographError, InputError, QueryError, SkillError
 from reasoner.resources import plant_model_path
 from reasoner.store import Row
 from reasoner.validation import validate_file
@@ -125,8 +125,8 @@ def cmd_query(args: argparse.Namespace) -> int:
         graphs = wm.graphs()
         default = [ox.NamedNode(g) for g in args.graph] if args.graph else graphs
         try:
-            names, rows = wm.run_query(
-                text, substitutions, default_graph=default, named_graphs=graphs
+            names, rows = wm.backend.select(
+                text, substitutions=substitutions, default_graph=default, named_graphs=graphs
             )
         except QueryError as error:
             raise QueryError(f"{path}: {error}") from None
@@ -263,7 +263,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         code: int = args.func(args)
         return code
-    except HypographError as error:
+    except (HypographError, SkillError) as error:
         print(f"hypograph: error: {error}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:

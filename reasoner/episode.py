@@ -14,7 +14,7 @@ import json
 import sys
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -29,10 +29,11 @@ from sim.episode import Episode
 from sim.rig import Rig, RigConfig
 from sim.scenario import Scenario, check_against_model, find_scenario, load_scenario
 from sim.scoring import DetectionScore, local_name, outcome, score_detections
-from skills.base import MoveResult, RGBDImage, Skill, SkillResult, Vec3
+from skills.base import Skill
 from skills.look_around import LookAroundConfig, LookAroundSkill
 from skills.perception import TrussPerception
 from skills.scan import ScanConfig, ScanSkill
+from skills.types import MoveResult, RGBDImage, SkillResult, Vec3
 
 DEFAULT_SCENARIO = "situation_2_1"
 
@@ -98,11 +99,6 @@ class SimulatedSkills:
         start = time.perf_counter()
         skill.configure(config)
         result = skill.execute(self.timed)
-        if isinstance(skill, LookAroundSkill):
-            # a targeted look reports the truss it looked for: trusses at the edge of its views
-            # are seen partly, from the side, and their centroids are biased
-            result = replace(result, detections=tuple(
-                d for d in result.detections if skill.in_region(d)))
         self.seconds += time.perf_counter() - start
         self.results.append(result)
         n = len(self.results)

@@ -1,10 +1,14 @@
 """The exceptions of hypograph.
 
 Every error a user can cause is a :class:`HypographError`; its message names what is wrong and
-where, so the CLI can print it as one line and exit non-zero.
+where, so the CLI can print it as one line and exit non-zero. A skill that fails raises
+:class:`SkillError`, which is the skills' own error (:mod:`skills` imports nothing of the
+reasoner), and the CLI prints it the same way.
 """
 
 from __future__ import annotations
+
+from skills.errors import SkillError as SkillError  # re-exported: the one class
 
 
 class HypographError(Exception):
@@ -45,7 +49,3 @@ class MeasurementError(InputError):
 
 class RuleError(HypographError):
     """A rule file that does not ground or solve, or facts that reference undefined atoms."""
-
-
-class SkillError(HypographError):
-    """A skill that failed while executing (not an unreachable viewpoint: that is an event)."""

@@ -27,9 +27,9 @@ from sim.episode import Episode
 from sim.rig import Rig, RigConfig
 from sim.scenario import Scenario, find_scenario, load_scenario
 from sim.scoring import score_detections
-from skills.base import MoveResult, RGBDImage, Vec3
 from skills.perception import TrussPerception
 from skills.scan import ScanConfig, ScanSkill
+from skills.types import MoveResult, RGBDImage, Vec3
 
 PAPER_SKILL_A = {
     "1": (97, 97), "2.1": (98, 67), "2.2": (100, 67), "2.3": (91, 33),

@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 import pybullet as p
 
-from skills.base import Intrinsics
+from skills.types import Intrinsics
 
 FloatArray = npt.NDArray[np.float64]
 

@@ -22,13 +22,13 @@ import numpy as np
 import numpy.typing as npt
 import pybullet as p
 
-from reasoner.errors import SkillError
 from sim.camera import CameraModel
 from sim.episode import Episode
 from sim.kinematics import axis_angle_matrix
 from sim.robot import Arm, ArmConfig
 from sim.scene import PlantBodies, build_plant, build_surroundings, remove_plant
-from skills.base import MoveResult, RGBDImage, Vec3
+from skills.errors import SkillError
+from skills.types import MoveResult, RGBDImage, Vec3
 
 FloatArray = npt.NDArray[np.float64]
 

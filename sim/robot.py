@@ -19,7 +19,7 @@ import pybullet as p
 import pybullet_data
 
 from sim.kinematics import SerialChain, rotation_angle
-from skills.base import MoveResult, Vec3
+from skills.types import MoveResult, Vec3
 
 FloatArray = npt.NDArray[np.float64]
 

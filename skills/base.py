@@ -1,15 +1,12 @@
-"""The contract between skills, the robot (or simulator) and the reasoner.
+"""The contract between skills, the robot (or simulator) and whoever runs them.
 
 A skill executor moves an eye-in-hand RGB-D camera through viewpoints, detects tomatoes in the
 images, and clusters them into truss detections. It reaches the robot only through the
 :class:`CameraRig` protocol, so the same executor runs on the pybullet rig (:mod:`sim.rig`), on a
-duck-typed fake in the tests, or on a real arm.
+duck-typed fake in the tests, or on a real arm. The values it exchanges are in :mod:`skills.types`.
 
-Frames and units: every position is metres in the robot base frame (REP 103: x forward, z up);
-heights are robot-frame z, with z = 0 at floor level. A plant-frame height (as the plant model
-states it) becomes a robot-frame z by adding the z of the plant's stem base (0 in the shipped
-scenarios). Camera poses are 4x4 homogeneous transforms ``T_base_camera`` of the optical frame
-in the OpenCV convention (x right, y down, z along the optical axis).
+A plant-frame height (as the plant model states it) becomes a robot-frame z by adding the z of
+the plant's stem base (0 in the shipped scenarios); the caller does that before configuring.
 
 Lifecycle of a :class:`Skill` (py_trees style):
 
@@ -18,7 +15,7 @@ Lifecycle of a :class:`Skill` (py_trees style):
    config dataclass from world-model query results. Pure: plans viewpoints, never moves.
 3. ``execute(rig)`` runs the planned viewpoints on the rig and returns a :class:`SkillResult`.
    An unreachable viewpoint is skipped and reported as an event; a rig that fails raises
-   :class:`~reasoner.errors.SkillError`.
+   :class:`~skills.errors.SkillError`.
 """
 
 from __future__ import annotations
@@ -27,81 +24,14 @@ import math
 from abc import ABC, abstractmethod
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field
-from enum import StrEnum
+from dataclasses import dataclass
 from typing import Generic, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 
-from reasoner.errors import HypographError, SkillError
-
-Vec3 = tuple[float, float, float]
-"""A point or vector in metres, robot base frame unless stated otherwise."""
-
-
-class Event(StrEnum):
-    """Skill events; plain strings in JSON (``Event.FOUND == "found"``)."""
-
-    COMPLETED = "completed"
-    """Every planned viewpoint was attempted (reached or reported unreachable)."""
-    UNREACHABLE_VIEWPOINT = "unreachable_viewpoint"
-    """One viewpoint could not be reached; one event per skipped viewpoint."""
-    NOTHING_SEEN = "nothing_seen"
-    """Skill B saw no truss in the predicted region (negative evidence if it looked)."""
-    FOUND = "found"
-    """Skill B saw a truss in the predicted region."""
-
-
-@dataclass(frozen=True)
-class Intrinsics:
-    """Pinhole intrinsics of an image in pixels (OpenCV convention, origin top-left)."""
-
-    fx: float
-    fy: float
-    cx: float
-    cy: float
-    width: int
-    height: int
-
-    def fov(self) -> tuple[float, float]:
-        """Horizontal and vertical field of view in radians."""
-        return (2.0 * math.atan(self.width / (2.0 * self.fx)),
-                2.0 * math.atan(self.height / (2.0 * self.fy)))
-
-
-@dataclass(frozen=True, eq=False)
-class RGBDImage:
-    """One registered colour and depth image with the camera pose it was taken from.
-
-    Attributes:
-        rgb: HxWx3 ``uint8`` colour image.
-        depth: HxW depth along the optical axis in metres; 0 or NaN where there is no return.
-        intrinsics: the pinhole model of both images.
-        camera_pose: 4x4 ``T_base_camera`` of the optical frame (x right, y down, z forward).
-    """
-
-    rgb: npt.NDArray[np.uint8]
-    depth: npt.NDArray[np.float64]
-    intrinsics: Intrinsics
-    camera_pose: npt.NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class MoveResult:
-    """What a rig reports after being asked to move the camera.
-
-    Attributes:
-        reached: True if the camera is at the requested pose within the rig's tolerance.
-        position_error: distance (m) between the requested and the achieved camera position.
-        orientation_error: angle (rad) between the requested and the achieved orientation.
-        reason: empty when reached, else a short human-readable reason.
-    """
-
-    reached: bool
-    position_error: float
-    orientation_error: float
-    reason: str = ""
+from skills.errors import SkillError
+from skills.types import Event, MoveResult, RGBDImage, SkillResult, TrussDetection, Vec3, Viewpoint
 
 
 @runtime_checkable
@@ -123,71 +53,6 @@ class CameraRig(Protocol):
     def fov(self) -> tuple[float, float]:
         """Horizontal and vertical field of view in radians."""
         ...
-
-
-@dataclass(frozen=True)
-class Viewpoint:
-    """One viewpoint a skill tried: where, towards what, and whether the rig got there."""
-
-    position: Vec3
-    look_at: Vec3
-    reached: bool
-    reason: str = ""
-    position_error: float = 0.0
-    orientation_error: float = 0.0
-
-
-@dataclass(frozen=True)
-class TrussDetection:
-    """A cluster of tracked tomatoes believed to be one truss.
-
-    Attributes:
-        position: centroid of its tomatoes, robot base frame.
-        spread: RMS distance of its tomatoes from the centroid (m); a measure of its size.
-        n_tomatoes: number of tomato tracks in the cluster.
-        tomato_positions: the tomato centres, robot base frame.
-    """
-
-    position: Vec3
-    spread: float
-    n_tomatoes: int
-    tomato_positions: tuple[Vec3, ...]
-
-
-@dataclass(frozen=True, eq=False)
-class SkillResult:
-    """Everything one skill execution measured.
-
-    Attributes:
-        skill: the skill's name ("A" for the scan, "B" for the look-around).
-        viewpoints: every viewpoint tried, in order, reached or not (including the height
-            alternatives Skill B tries before it gives an azimuth up); count the reached ones
-            with :attr:`reached_viewpoints`.
-        detections: the truss detections of this execution (its own images only).
-        events: :class:`Event` values: one ``unreachable_viewpoint`` per planned view given
-            up, then Skill B's ``found`` or ``nothing_seen`` (only if a viewpoint was
-            reached), then ``completed``.
-        covered_z: robot-frame height band ``(lo, hi)`` that the reached viewpoints observed
-            near the stem (conservative); the widest contiguous band if there were gaps;
-            ``None`` if no viewpoint was reached.
-        covered_bands: all contiguous observed height bands, sorted.
-        tomatoes: all tomato tracks (centres) of this execution, clustered or not.
-        images: the captured images, if the skill was asked to keep them.
-    """
-
-    skill: str
-    viewpoints: tuple[Viewpoint, ...]
-    detections: tuple[TrussDetection, ...]
-    events: tuple[str, ...]
-    covered_z: tuple[float, float] | None
-    covered_bands: tuple[tuple[float, float], ...] = ()
-    tomatoes: tuple[Vec3, ...] = ()
-    images: tuple[RGBDImage, ...] = field(default=(), repr=False)
-
-    @property
-    def reached_viewpoints(self) -> int:
-        """How many viewpoints were reached and imaged (what the paper counts)."""
-        return sum(1 for v in self.viewpoints if v.reached)
 
 
 class Perception(Protocol):
@@ -228,18 +93,14 @@ class Skill(ABC, Generic[ConfigT]):
     """Base class of the skill executors.
 
     Args:
-        perception: detector, tracker and clusterer; a fresh
-            :class:`skills.perception.TrussPerception` if omitted.
+        perception: detector, tracker and clusterer, e.g.
+            :class:`skills.perception.TrussPerception`.
         keep_images: keep the captured images in the result (for reports and debugging).
     """
 
     name: str = "?"
 
-    def __init__(self, perception: Perception | None = None, *, keep_images: bool = False) -> None:
-        if perception is None:
-            from skills.perception import TrussPerception
-
-            perception = TrussPerception()
+    def __init__(self, perception: Perception, *, keep_images: bool = False) -> None:
         self.perception = perception
         self.keep_images = keep_images
         self._plan: list[PlannedView] | None = None
@@ -312,7 +173,7 @@ class Skill(ABC, Generic[ConfigT]):
         return SkillResult(
             skill=self.name,
             viewpoints=tuple(viewpoints),
-            detections=detections,
+            detections=self.reported(detections),
             events=tuple(events),
             covered_z=covered,
             covered_bands=tuple(merged),
@@ -323,8 +184,12 @@ class Skill(ABC, Generic[ConfigT]):
     def outcome_events(
         self, detections: tuple[TrussDetection, ...], covered_z: tuple[float, float] | None
     ) -> list[str]:
-        """Skill-specific events after the viewpoints (none by default)."""
+        """Skill-specific events after the viewpoints, from all its detections (none by default)."""
         return []
+
+    def reported(self, detections: tuple[TrussDetection, ...]) -> tuple[TrussDetection, ...]:
+        """The detections the result reports, chosen from all that were made (all by default)."""
+        return detections
 
 
 def merge_bands(bands: list[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -357,10 +222,10 @@ def _band(camera_pose: npt.NDArray[np.float64], observes: tuple[float, float]
 
 @contextmanager
 def _rig_errors(what: str) -> Iterator[None]:
-    # A rig error of our own hierarchy passes unchanged; anything else becomes a SkillError.
+    # A rig's own SkillError passes unchanged; anything else becomes a SkillError.
     try:
         yield
-    except HypographError:
+    except SkillError:
         raise
     except Exception as error:
         raise SkillError(f"the rig failed to {what}: {error}") from error

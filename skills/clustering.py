@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.cluster.hierarchy import fcluster, linkage
 
-from skills.base import TrussDetection, Vec3
+from skills.types import TrussDetection, Vec3
 
 
 def _detection(members: npt.NDArray[np.float64]) -> TrussDetection:

@@ -12,8 +12,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from reasoner.errors import SkillError
-from skills.base import Event, PlannedView, Skill, TrussDetection, Vec3, check_finite
+from skills.base import PlannedView, Skill, check_finite
+from skills.errors import SkillError
+from skills.types import Event, TrussDetection, Vec3
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,12 @@ class LookAroundSkill(Skill[LookAroundConfig]):
             return []
         return [Event.FOUND if any(self.in_region(d) for d in detections)
                 else Event.NOTHING_SEEN]
+
+    def reported(self, detections: tuple[TrussDetection, ...]) -> tuple[TrussDetection, ...]:
+        """Only the detections in the predicted region: a targeted look reports the truss it
+        looked for, since trusses at the edge of its views are seen partly, from the side, and
+        their centroids are biased."""
+        return tuple(d for d in detections if self.in_region(d))
 
     def in_region(self, detection: TrussDetection) -> bool:
         """True if ``detection`` lies near the stem within the predicted height range."""

@@ -19,9 +19,9 @@ import numpy as np
 import numpy.typing as npt
 from scipy import ndimage
 
-from skills.base import RGBDImage, TrussDetection, Vec3
 from skills.clustering import cluster_trusses
 from skills.tracking import TomatoTracker
+from skills.types import RGBDImage, TrussDetection, Vec3
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]

@@ -11,8 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from reasoner.errors import SkillError
-from skills.base import PlannedView, Skill, Vec3, check_finite
+from skills.base import PlannedView, Skill, check_finite
+from skills.errors import SkillError
+from skills.types import Vec3
 
 
 @dataclass(frozen=True)

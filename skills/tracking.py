@@ -14,7 +14,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
-from skills.base import Vec3
+from skills.types import Vec3
 
 
 @dataclass(frozen=True)

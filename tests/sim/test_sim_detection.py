@@ -10,9 +10,10 @@ from sim.camera import CameraModel
 from sim.rig import Rig, RigConfig
 from sim.scenario import find_scenario, load_scenario
 from sim.scoring import CORRECT_DISTANCE
-from skills.base import Event
 from skills.look_around import LookAroundConfig, LookAroundSkill
+from skills.perception import TrussPerception
 from skills.scan import ScanConfig, ScanSkill
+from skills.types import Event
 
 # The three-truss model's region of interest: lowest truss 0.30 m, highest leaf-removal level
 # 1.10 m (plant frame = robot frame heights here: the stem base is at z = 0).
@@ -27,7 +28,7 @@ def rig():
 
 def scan(rig, e):
     rig.load(e)
-    skill = ScanSkill()
+    skill = ScanSkill(TrussPerception())
     skill.configure(ScanConfig(stem_axis=e.stem_position, z_low=ROI[0], z_high=ROI[1],
                                fov=rig.fov()))
     return skill.execute(rig)
@@ -59,7 +60,7 @@ def test_the_scan_misses_the_truss_behind_a_leaf_and_skill_b_finds_it(rig):
     # Where the model predicts truss1, looking from the side shows it.
     sx, sy = e.stem_position
     z = hidden.center[2] + 0.03  # a prediction is never exact
-    skill = LookAroundSkill()
+    skill = LookAroundSkill(TrussPerception())
     skill.configure(LookAroundConfig(stem_axis=e.stem_position, target=(sx - 0.08, sy, z),
                                      z_low=z - 0.08, z_high=z + 0.08, fov=rig.fov()))
     look = skill.execute(rig)
@@ -74,7 +75,7 @@ def test_the_same_seed_gives_the_same_detections(rig):
     again = scan(rig, e).detections
     assert first == again
     rig.load(e, seed=e.seed + 1000)
-    skill = ScanSkill()
+    skill = ScanSkill(TrussPerception())
     skill.configure(ScanConfig(stem_axis=e.stem_position, z_low=ROI[0], z_high=ROI[1],
                                fov=rig.fov()))
     other = skill.execute(rig).detections

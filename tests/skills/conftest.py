@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 import pytest
 
-from skills.base import Intrinsics, MoveResult, RGBDImage, Vec3
+from skills.types import Intrinsics, MoveResult, RGBDImage, Vec3
 
 RED = (220, 30, 20)
 

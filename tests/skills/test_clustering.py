@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 import pytest
 
-from skills.base import Vec3
 from skills.clustering import cluster_trusses
 from skills.tracking import TomatoTracker
+from skills.types import Vec3
 
 
 @dataclass(frozen=True)

@@ -6,9 +6,10 @@ import math
 
 import pytest
 
-from reasoner.errors import SkillError
-from skills.base import Event
+from skills.errors import SkillError
 from skills.look_around import LookAroundConfig, LookAroundSkill
+from skills.perception import TrussPerception
+from skills.types import Event
 
 STEM = (0.95, 0.0)
 TARGET = (0.87, 0.0, 0.40)
@@ -21,7 +22,7 @@ def config(**changes) -> LookAroundConfig:
 
 
 def test_the_arc_surrounds_the_target_on_the_robot_side_and_aims_at_it():
-    skill = LookAroundSkill()
+    skill = LookAroundSkill(TrussPerception())
     skill.configure(config())
     views = skill.planned()
     assert len(views) == 2
@@ -38,7 +39,7 @@ def test_the_arc_surrounds_the_target_on_the_robot_side_and_aims_at_it():
 
 
 def test_a_hidden_truss_in_the_predicted_region_is_found(make_rig, make_truss):
-    skill = LookAroundSkill()
+    skill = LookAroundSkill(TrussPerception())
     skill.configure(config())
     result = skill.execute(make_rig(spheres=make_truss(TARGET)))
     assert result.skill == "B"
@@ -48,7 +49,7 @@ def test_a_hidden_truss_in_the_predicted_region_is_found(make_rig, make_truss):
 
 def test_nothing_in_the_predicted_region_is_reported_as_nothing_seen(make_rig, make_truss):
     # A truss far above the predicted range does not count.
-    skill = LookAroundSkill()
+    skill = LookAroundSkill(TrussPerception())
     skill.configure(config())
     result = skill.execute(make_rig(spheres=make_truss((0.87, 0.0, 0.62))))
     assert Event.NOTHING_SEEN in result.events and Event.FOUND not in result.events
@@ -56,9 +57,20 @@ def test_nothing_in_the_predicted_region_is_reported_as_nothing_seen(make_rig, m
     assert result.covered_z[0] < 0.34 and result.covered_z[1] > 0.46
 
 
+def test_only_the_truss_in_the_predicted_region_is_reported(make_rig, make_truss):
+    # A truss beside the arc is seen too, from the side and partly; Skill B reports the truss it
+    # looked for.
+    skill = LookAroundSkill(TrussPerception())
+    skill.configure(config())
+    beside = (0.80, 0.25, 0.42)
+    result = skill.execute(make_rig(spheres=make_truss(TARGET) + make_truss(beside)))
+    assert any(math.dist(d.position, beside) < 0.03 for d in skill.perception.trusses())
+    assert len(result.detections) == 1 and math.dist(result.detections[0].position, TARGET) < 0.03
+
+
 def test_an_unreachable_height_is_retried_higher_before_giving_up(make_rig):
     rig = make_rig(reachable=lambda position: position[2] > TARGET[2] + 0.05)
-    skill = LookAroundSkill()
+    skill = LookAroundSkill(TrussPerception())
     skill.configure(config())
     result = skill.execute(rig)
     assert Event.UNREACHABLE_VIEWPOINT not in result.events
@@ -67,7 +79,7 @@ def test_an_unreachable_height_is_retried_higher_before_giving_up(make_rig):
 
 
 def test_with_no_reachable_viewpoint_nothing_is_claimed(make_rig):
-    skill = LookAroundSkill()
+    skill = LookAroundSkill(TrussPerception())
     skill.configure(config())
     result = skill.execute(make_rig(reachable=lambda position: False))
     assert list(result.events) == [Event.UNREACHABLE_VIEWPOINT, Event.UNREACHABLE_VIEWPOINT,
@@ -78,8 +90,8 @@ def test_with_no_reachable_viewpoint_nothing_is_claimed(make_rig):
 
 def test_an_impossible_configuration_is_a_skill_error():
     with pytest.raises(SkillError):
-        LookAroundSkill().configure(config(z_low=0.5, z_high=0.4))
+        LookAroundSkill(TrussPerception()).configure(config(z_low=0.5, z_high=0.4))
     with pytest.raises(SkillError):
-        LookAroundSkill().configure(config(target=(0.87, math.inf, 0.4)))
+        LookAroundSkill(TrussPerception()).configure(config(target=(0.87, math.inf, 0.4)))
     with pytest.raises(SkillError):
-        LookAroundSkill().configure(config(azimuths=()))
+        LookAroundSkill(TrussPerception()).configure(config(azimuths=()))

@@ -7,15 +7,17 @@ import math
 
 import pytest
 
-from reasoner.errors import SkillError
-from skills.base import CameraRig, Event, RGBDImage
+from skills.base import CameraRig
+from skills.errors import SkillError
+from skills.perception import TrussPerception
 from skills.scan import ScanConfig, ScanSkill
+from skills.types import Event, RGBDImage
 
 STEM = (0.95, 0.0)
 
 
 def planned_positions(config: ScanConfig):
-    skill = ScanSkill()
+    skill = ScanSkill(TrussPerception())
     skill.configure(config)
     return [view.candidates[0] for view in skill.planned()]
 
@@ -60,18 +62,18 @@ def test_a_taller_region_needs_more_viewpoints():
 )
 def test_an_impossible_configuration_is_a_skill_error(config):
     with pytest.raises(SkillError):
-        ScanSkill().configure(config)
+        ScanSkill(TrussPerception()).configure(config)
 
 
 def test_executing_before_configure_is_a_skill_error(fake_rig):
     with pytest.raises(SkillError, match="configure"):
-        ScanSkill().execute(fake_rig)
+        ScanSkill(TrussPerception()).execute(fake_rig)
 
 
 def test_the_scan_finds_the_trusses_in_its_region(make_rig, make_truss):
     centres = [(0.87, 0.0, 0.38), (0.87, 0.02, 0.62), (0.87, -0.02, 0.86)]
     rig = make_rig(spheres=[s for c in centres for s in make_truss(c)])
-    skill = ScanSkill()
+    skill = ScanSkill(TrussPerception())
     skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, fov=rig.fov()))
     result = skill.execute(rig)
     assert result.skill == "A"
@@ -86,7 +88,7 @@ def test_the_scan_finds_the_trusses_in_its_region(make_rig, make_truss):
 def test_an_unreachable_viewpoint_is_skipped_and_reported(make_rig):
     # The arm cannot reach above 0.9 m: the top viewpoint is skipped, the scan goes on.
     rig = make_rig(reachable=lambda position: position[2] < 0.9)
-    skill = ScanSkill(keep_images=True)
+    skill = ScanSkill(TrussPerception(), keep_images=True)
     skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10))
     result = skill.execute(rig)
     assert result.events.count(Event.UNREACHABLE_VIEWPOINT) == 1
@@ -98,7 +100,7 @@ def test_an_unreachable_viewpoint_is_skipped_and_reported(make_rig):
 
 
 def test_a_gap_in_coverage_shows_in_the_bands(make_rig):
-    skill = ScanSkill()
+    skill = ScanSkill(TrussPerception())
     skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, overlap=0.0))
     middle = [v.candidates[0][0][2] for v in skill.planned()][1:-1]
     rig = make_rig(reachable=lambda position: position[2] not in middle)
@@ -109,17 +111,17 @@ def test_a_gap_in_coverage_shows_in_the_bands(make_rig):
 
 def test_a_failing_rig_raises_skill_error(make_rig):
     rig = make_rig(fail_on_capture=True)
-    skill = ScanSkill()
+    skill = ScanSkill(TrussPerception())
     skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10))
     with pytest.raises(SkillError, match="camera unplugged"):
         skill.execute(rig)
 
 
 def test_the_images_are_kept_only_on_request(make_rig):
-    skill = ScanSkill()
+    skill = ScanSkill(TrussPerception())
     skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5))
     result = skill.execute(make_rig())
     assert result.images == ()
-    keeping = ScanSkill(keep_images=True)
+    keeping = ScanSkill(TrussPerception(), keep_images=True)
     keeping.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5))
     assert all(isinstance(i, RGBDImage) for i in keeping.execute(make_rig()).images)
