@@ -125,8 +125,8 @@ def cmd_query(args: argparse.Namespace) -> int:
         graphs = wm.graphs()
         default = [ox.NamedNode(g) for g in args.graph] if args.graph else graphs
         try:
-            names, rows = wm.backend.select(
-                text, substitutions=substitutions, default_graph=default, named_graphs=graphs
+            names, rows = wm.run_query(
+                text, substitutions, default_graph=default, named_graphs=graphs
             )
         except QueryError as error:
             raise QueryError(f"{path}: {error}") from None
