@@ -240,7 +240,8 @@ def write_episode(
         skills["TargetedLook"], hypothesis=hyps[0], target=target,
         viewpoints=[ViewpointRecord((x - 0.4, y + dy, 0.8), (x, y, 0.8), dy < 0.2)
                     for dy in (-0.2, 0.0, 0.2)],
-        looked=records[0].predictions[target], found_empty=True, events=["completed"],
+        looked=records[0].predictions[target], empty=[records[0].predictions[target]],
+        events=["completed"],
     )
     wm.write_execution(task, look)
     return task
@@ -354,7 +355,7 @@ class ReadsDecision(Decision):
         wm.executions(plant.task)
         for h in wm.hypotheses(plant.task):
             wm.associations(h.iri)
-        wm.family_state(plant.task, plant.name)
+        wm.family_state(plant.task)
         wm.looked_regions(plant.task)
         wm.skills()
 

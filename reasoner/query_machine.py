@@ -145,12 +145,12 @@ class QueryMachine:
         if current is not None:
             facts.append(fact("current", current.iri.value))
             facts += [fact("used", current.iri.value, x.value) for x in current.derived_from]
-        for h in self.wm.family_state(task, self.plant):
+        for h in self.wm.family_state(task):
             facts.append(fact("hypothesis", h.iri.value, h.family.value))
             facts += [fact("assoc", h.iri.value, d.value, t.value)
                       for d, t in h.associations.items()]
-            facts += [fact("predicted", h.iri.value, t.value, mm(p[0]), mm(p[1]))
-                      for t, p in h.missing.items() if p is not None]
+            facts += [fact("predicted", h.iri.value, t.value, mm(lo), mm(hi))
+                      for t, (lo, hi) in h.predicted.items()]
         for r in self.wm.looked_regions(task, graphs=graphs):
             self._regions[r.iri.value] = r
             facts.append(fact("looked", r.iri.value, mm(r.z_min), mm(r.z_max)))
@@ -261,6 +261,22 @@ class QueryMachine:
         result = solve([rule_file("reobservation")], facts, max_models=1)
         return {int(i): NamedNode(str(k)) for i, k in atoms(result.models[0], "reobserves", 2)}
 
+    def seen_empty(self, looked: tuple[float, float],
+                   covered: list[tuple[float, float]] | None) -> list[tuple[float, float]]:
+        """The parts of ``looked`` (plant frame) inside the bands the camera covered (robot
+        frame z, along the stem): all that a look which saw nothing can say is empty."""
+        if not covered:
+            return []
+        axis = self.wm.stem_point(self.plant, 0.0)
+        out = []
+        for lo, hi in covered:
+            (z_lo, _), (z_hi, _) = self.wm.stem_coordinates(
+                self.plant, [(axis[0], axis[1], lo), (axis[0], axis[1], hi)])
+            part = (max(looked[0], z_lo), min(looked[1], z_hi))
+            if part[0] <= part[1]:
+                out.append(part)
+        return out
+
     def _execute(self, task: NamedNode, request: SkillRequest) -> None:
         """Run the executor named by the skill description; write what it saw."""
         executor = self.executors.get(request.skill.executor)
@@ -276,7 +292,8 @@ class QueryMachine:
             if i in again else det for i, det in enumerate(record.detections)]
         record.hypothesis, record.target, record.looked = (
             request.hypothesis, request.truss, request.looked)
-        record.found_empty = request.looked is not None and "nothing_seen" in record.events
+        if request.looked is not None and "nothing_seen" in record.events:
+            record.empty = self.seen_empty(request.looked, record.covered)
         self.wm.write_execution(task, record)
         new = len(record.detections) - len(again)
         self.on_step(f"{what}: {sum(v.reached for v in record.viewpoints)}/{len(record.viewpoints)} "

@@ -77,18 +77,24 @@ class DetectionRecord:
 class ExecutionRecord:
     """Everything one skill execution produced, ready to be written as one measurement graph.
 
-    ``looked`` is the height range (plant frame, m above the stem base) a targeted look was aimed
-    at; ``found_empty`` says it completed and saw nothing there (negative evidence).
+    Attributes:
+        covered: the height bands (robot frame z, m) the camera actually observed, as the
+            executor reports them; None if it cannot say (then nothing counts as seen empty).
+        looked: the height range (plant frame, m above the stem base) a targeted look was aimed
+            at, seen or not.
+        empty: the parts of ``looked`` the camera covered and saw no truss in (plant frame):
+            the negative evidence of this execution, nothing beyond what it saw.
     """
 
     skill: NamedNode
     viewpoints: list[ViewpointRecord] = field(default_factory=list)
     detections: list[DetectionRecord] = field(default_factory=list)
     events: list[str] = field(default_factory=list)
+    covered: list[tuple[float, float]] | None = None
     hypothesis: NamedNode | None = None
     target: NamedNode | None = None
     looked: tuple[float, float] | None = None
-    found_empty: bool = False
+    empty: list[tuple[float, float]] = field(default_factory=list)
     parameters: dict[str, str] = field(default_factory=dict)
 
 
@@ -164,10 +170,10 @@ class FamilyInfo:
 
 @dataclass
 class HypothesisState:
-    """A hypothesis of the current family: what it associates, what it leaves missing and
-    where it predicts the missing trusses (plant-frame height range, or None)."""
+    """A hypothesis of the current family: what it associates, and where it predicts the
+    trusses it leaves missing (plant-frame height range, m above the stem base)."""
 
     iri: NamedNode
     family: NamedNode
     associations: dict[NamedNode, NamedNode] = field(default_factory=dict)
-    missing: dict[NamedNode, tuple[float, float] | None] = field(default_factory=dict)
+    predicted: dict[NamedNode, tuple[float, float]] = field(default_factory=dict)

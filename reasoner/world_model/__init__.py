@@ -4,9 +4,9 @@ One :class:`WorldModel` hides whether the store is in memory, on disk, or a remo
 endpoint; the same ``.rq`` queries (in ``reasoner/world_model/queries/``) run on all three.
 Writes are append-only with fresh IRIs (Oxigraph does not detect write-write conflicts): a
 detection, a hypothesis, a refutation or a conclusion is a new node, and states are derived by
-queries. Deletion happens only in :meth:`WorldModel.conclude`, which prunes the alternatives.
+queries. Reasoning never deletes: refuted and superseded hypotheses keep their graphs.
 
-The class is put together from one part per kind of named graph (DESIGN §2):
+The class is put together from one part per kind of named graph:
 
 * :mod:`~reasoner.world_model.session` — the store: select, ask, insert, graphs, dump;
 * :mod:`~reasoner.world_model.prior` — the ontology, skills and plant-model (prior) graphs;

@@ -25,11 +25,9 @@ from reasoner.vocabulary import (
     PROV,
     RDF_TYPE,
     local_name,
-    plant_iri,
-    prior_graph,
 )
 from reasoner.world_model.session import Session
-from reasoner.world_model.terms import integer, node, now, optional_float, optional_node, text
+from reasoner.world_model.terms import integer, node, now, optional_node, real, text
 
 
 def hypothesis_iri(family: NamedNode, i: int) -> NamedNode:
@@ -215,9 +213,10 @@ class Hypotheses(Session):
         return FamilyInfo(family, integer(rows[0], "sequence"),
                           tuple(x for x in inputs if x is not None))
 
-    def family_state(self, task: NamedNode, plant: str) -> list[HypothesisState]:
-        """The hypotheses of ``task``'s current family with their associations, missing trusses
-        and predictions: one query on the index, one on the family's own graphs."""
+    def family_state(self, task: NamedNode) -> list[HypothesisState]:
+        """The hypotheses of ``task``'s current family with their associations and the ranges
+        they predict for the trusses they leave missing: one query on the index, one on the
+        family's own graphs."""
         current = self.select("select_current_family", {"task": task},
                               default_graph=[HYPOTHESIS_INDEX_GRAPH])
         if not current:
@@ -226,16 +225,13 @@ class Hypotheses(Session):
                                                                node(r, "family"))
                   for r in current}
         graphs = [s.iri for s in states.values()]
-        rows = self.select("select_family_state", {"prior": prior_graph(plant),
-                                                   "plant": plant_iri(plant)},
-                           named_graphs=[*graphs, prior_graph(plant)])
+        rows = self.select("select_family_state", named_graphs=graphs)
         for r in rows:
             state = states[node(r, "hypothesis").value]
             if "detection" in r:
                 state.associations[node(r, "detection")] = node(r, "truss")
-            elif "missing" in r:
-                lo, hi = optional_float(r, "zMin"), optional_float(r, "zMax")
-                state.missing[node(r, "missing")] = None if lo is None or hi is None else (lo, hi)
+            else:
+                state.predicted[node(r, "predicted")] = (real(r, "zMin"), real(r, "zMax"))
         return sorted(states.values(), key=lambda s: s.iri.value)
 
     def associations(self, hypothesis: NamedNode) -> dict[NamedNode, NamedNode]:
@@ -267,20 +263,15 @@ class Hypotheses(Session):
         return refutation_iri(hypothesis, execution)
 
     def conclude(
-        self, task: NamedNode, hypothesis: NamedNode, *, prune: bool = True,
-        decision: NamedNode | None = None,
+        self, task: NamedNode, hypothesis: NamedNode, *, decision: NamedNode | None = None,
     ) -> NamedNode:
-        """Anchor ``hypothesis`` as the conclusion of ``task``; prune the alternatives' graphs.
+        """Anchor ``hypothesis`` as the conclusion of ``task``.
 
-        The index keeps every hypothesis (and why it was refuted); only the association graphs
-        of the hypotheses that were not confirmed are dropped, by the plant's one owner.
+        Nothing is deleted: the refuted and superseded hypotheses keep their graphs, so the
+        episode's report and its provenance can be rebuilt from the store.
         """
         self._write(conclusion_quads(task, hypothesis, self.associations(hypothesis), now(),
                                      decision=decision))
-        if prune:
-            for info in self.hypotheses(task):
-                if info.iri != hypothesis:
-                    self._drop_graph(info.iri)
         return conclusion_iri(task)
 
     def conclusion(self, task: NamedNode) -> tuple[NamedNode, dict[NamedNode, NamedNode]] | None:

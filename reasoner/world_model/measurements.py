@@ -75,8 +75,9 @@ def check_execution(record: ExecutionRecord, max_extent: float) -> None:
             raise MeasurementError(f"detection spread {d.spread} is not a non-negative number")
     for v in record.viewpoints:
         check_point("viewpoint", v.position, max_extent)
-    if record.looked is not None and not all(math.isfinite(z) for z in record.looked):
-        raise MeasurementError(f"looked region {record.looked} is not finite")
+    for band in [record.looked, *record.empty]:
+        if band is not None and not (all(math.isfinite(z) for z in band) and band[0] <= band[1]):
+            raise MeasurementError(f"looked region {band} is not a finite range")
 
 
 def execution_quads(
@@ -123,13 +124,16 @@ def execution_quads(
             Quad(vp, HG.y, Literal(float(v.position[1])), g),
             Quad(vp, HG.z, Literal(float(v.position[2])), g),
         ]
-    if record.looked is not None:
-        region = NamedNode(f"{execution.value}/region")
+    # region/0 is where a targeted look was aimed; region/1… what it saw empty of it
+    bands = [] if record.looked is None else [(record.looked, False)]
+    bands += [(band, True) for band in record.empty]
+    for k, ((lo, hi), empty) in enumerate(bands):
+        region = NamedNode(f"{execution.value}/region/{k}")
         q += [
             Quad(execution, HG.lookedAt, region, g), Quad(region, RDF_TYPE, HG.LookedRegion, g),
-            Quad(region, HG.zMin, Literal(float(record.looked[0])), g),
-            Quad(region, HG.zMax, Literal(float(record.looked[1])), g),
-            Quad(region, HG.foundEmpty, Literal(bool(record.found_empty)), g),
+            Quad(region, HG.zMin, Literal(float(lo)), g),
+            Quad(region, HG.zMax, Literal(float(hi)), g),
+            Quad(region, HG.foundEmpty, Literal(empty), g),
         ]
     for d, (det, k) in zip(record.detections, detections, strict=True):
         result = NamedNode(det.value + "/result")

@@ -18,8 +18,12 @@ class FakeTruss:
 
 @dataclass
 class FakeWorld:
+    """``reach_up_to``: a look's viewpoints above this height (robot frame z) are out of reach,
+    so the camera covers its requested range only up to there."""
+
     trusses: list[FakeTruss]
     reachable: bool = True
+    reach_up_to: float | None = None
     calls: list[str] = field(default_factory=list)
 
     def scan(self, request: SkillRequest) -> ExecutionRecord:
@@ -31,7 +35,7 @@ class FakeWorld:
         seen = [DetectionRecord(t.position, 0.02, 8) for t in self.trusses
                 if not t.hidden_from_front and request.z_low - 0.1 <= t.position[2] <= request.z_high + 0.1]
         return ExecutionRecord(skill=request.skill.iri, viewpoints=views, detections=seen,
-                               events=["completed"])
+                               events=["completed"], covered=[(request.z_low, request.z_high)])
 
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
         self.calls.append("look_around")
@@ -39,14 +43,18 @@ class FakeWorld:
         views = [ViewpointRecord((request.target[0] - 0.4, side * 0.3, request.target[2]),
                                  request.target, self.reachable, "" if self.reachable else "ik")
                  for side in (-1, 1)]
-        if not self.reachable:
+        top = request.z_high if self.reach_up_to is None else min(request.z_high, self.reach_up_to)
+        if not self.reachable or top < request.z_low:
             return ExecutionRecord(skill=request.skill.iri, viewpoints=views,
                                    events=["unreachable_viewpoint"])
+        if top < request.z_high:
+            views[-1] = ViewpointRecord(views[-1].position, views[-1].look_at, False, "ik")
         seen = [DetectionRecord(t.position, 0.02, 8) for t in self.trusses
-                if abs(t.position[2] - request.target[2]) < 0.25]
+                if abs(t.position[2] - request.target[2]) < 0.25 and t.position[2] <= top + 0.02]
         inside = any(request.z_low <= d.position[2] <= request.z_high for d in seen)
         return ExecutionRecord(skill=request.skill.iri, viewpoints=views, detections=seen,
-                               events=["completed", "found" if inside else "nothing_seen"])
+                               events=["completed", "found" if inside else "nothing_seen"],
+                               covered=[(request.z_low, top)])
 
     def executors(self) -> dict[str, object]:
         return {"scan": self.scan, "look_around": self.look_around}

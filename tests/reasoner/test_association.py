@@ -56,7 +56,7 @@ def test_evidence_that_rules_out_every_matching_gives_no_consistent_hypothesis()
     wm = WorldModel()
     task = _task(wm, [])
     # a targeted look saw nothing where truss1 must be, whatever the matching: no hypothesis
-    wm.write_execution(task, ExecutionRecord(skill=SKILL_B, looked=(0.25, 0.50), found_empty=True,
+    wm.write_execution(task, ExecutionRecord(skill=SKILL_B, looked=(0.25, 0.50), empty=[(0.25, 0.50)],
                                              events=["nothing_seen"]))
     outcome = Associator(wm, "three_truss").associate(task)
     assert not outcome.consistent and outcome.hypotheses == []
@@ -65,5 +65,5 @@ def test_evidence_that_rules_out_every_matching_gives_no_consistent_hypothesis()
     # rules see that nothing is consistent (and do not match again without new evidence)
     current = wm.current_family(task)
     assert current is not None and current.iri == outcome.family
-    (region,) = [r.iri for r in wm.looked_regions(task)]
+    (region,) = [r.iri for r in wm.looked_regions(task) if r.empty]
     assert current.derived_from == (region,)

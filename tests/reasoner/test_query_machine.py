@@ -87,6 +87,20 @@ def test_an_empty_look_refutes_a_hypothesis_and_the_provenance_query_says_why() 
     assert float(row["zMax"].value) < 0.465
 
 
+def test_a_look_whose_upper_viewpoint_is_out_of_reach_refutes_nothing_above_what_it_saw() -> None:
+    # as above, but the arm reaches no higher than 0.29 m: the look for truss1 under the second
+    # hypothesis (predicted at 0.28-0.305 m) covers only its lower part, and the look for truss3
+    # reaches no viewpoint at all; neither is evidence against anything it did not see
+    world = FakeWorld([FakeTruss((0.87, 0, 0.465)), FakeTruss((0.87, 0, 0.665)),
+                       FakeTruss((0.87, 0, 0.90), hidden_from_front=True)], reach_up_to=0.29)
+    wm, outcome = _run(world)
+    assert world.calls == ["scan", "look_around", "look_around"]
+    assert outcome.status == "undetermined"
+    assert [h.state for h in wm.hypotheses(outcome.task)] == ["open", "open"]
+    empty = [(r.z_min, r.z_max) for r in wm.looked_regions(outcome.task) if r.empty]
+    assert empty == [pytest.approx((0.28, 0.29))]
+
+
 def test_a_four_truss_plant_runs_with_no_code_change() -> None:
     world = FakeWorld([FakeTruss((0.87, 0, 0.30)), FakeTruss((0.87, 0, 0.50)),
                        FakeTruss((0.87, 0, 0.70), hidden_from_front=True),
@@ -107,7 +121,10 @@ def test_every_decision_is_recorded_with_its_rules_and_status(hidden: tuple[int,
           ?decision a hg:Decision ; hg:partOfTask ?task ; hg:status ?status ; hg:ruleFile "decide.lp" } }""",
                      {"task": outcome.task})
     assert len(rows) == outcome.decisions
-    assert sorted(r["status"].value for r in rows)[-1] in ("running", "done", "undetermined")
+    statuses = sorted(((int(r["decision"].value.rsplit("/", 1)[-1]), r["status"].value)
+                       for r in rows))
+    # every decision but the last lets the task run on; the last one records how it ended
+    assert [s for _, s in statuses] == ["running"] * (len(statuses) - 1) + ["done"]
     assert outcome.status == "done"
 
 

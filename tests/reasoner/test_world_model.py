@@ -99,8 +99,8 @@ def test_paper_queries_about_hypotheses(wm: WorldModel) -> None:
     (row,) = _example(wm, "alternatives.rq", hypothesis=h1)
     assert row["alternative"] == h2
     # which trusses are missing under X, and where should they be?
-    (state2,) = [s for s in wm.family_state(task, plant) if s.iri == h2]
-    assert state2.missing == {t["truss1"]: (0.32, 0.42)}
+    (state2,) = [s for s in wm.family_state(task) if s.iri == h2]
+    assert state2.predicted == {t["truss1"]: (0.32, 0.42)}
     (row,) = _example(wm, "where_should_truss_be.rq", hypothesis=h2, plant=plant_iri(plant))
     assert row["truss"] == t["truss1"]
     assert [float(row[k].value) for k in ("x", "y", "zLow", "zHigh")] == pytest.approx(
@@ -125,16 +125,18 @@ def test_refutation_conclusion_and_pruning(wm: WorldModel) -> None:
                                          HypothesisRecord({d1: t["truss2"], d2: t["truss3"]})],
                                   derived_from=[d1, d2])
     look = ExecutionRecord(skill=ox.NamedNode("https://w3id.org/hypograph/skill/b"),
-                           hypothesis=h1, target=t["truss3"], looked=(0.75, 0.95), found_empty=True,
-                           events=["nothing_seen"])
+                           hypothesis=h1, target=t["truss3"], looked=(0.70, 0.95),
+                           empty=[(0.75, 0.95)], events=["nothing_seen"])
     execution, _ = wm.write_execution(task, look)
-    (region,) = wm.looked_regions(task)
+    aimed, region = wm.looked_regions(task)
+    assert not aimed.empty and (aimed.z_min, aimed.z_max) == (0.70, 0.95)
     assert region.empty and (region.z_min, region.z_max) == (0.75, 0.95)
     wm.refute(h1, truss=t["truss3"], region=region.iri, execution=execution)
     assert {h.iri: h.state for h in wm.hypotheses(task)} == {h1: "refuted", h2: "open"}
     wm.conclude(task, h2)
     assert {h.iri: h.state for h in wm.hypotheses(task)} == {h1: "refuted", h2: "confirmed"}
-    assert h1 not in wm.graphs(), "the alternative's graph is pruned"
+    # reasoning never deletes: the refuted alternative keeps what it associated
+    assert wm.associations(h1) == {d1: t["truss1"], d2: t["truss2"]}
     concluded = wm.conclusion(task)
     assert concluded is not None and concluded[0] == h2
     assert concluded[1] == {t["truss2"]: d1, t["truss3"]: d2}
