@@ -121,8 +121,8 @@ def test_every_decision_is_recorded_with_its_rules_and_status(hidden: tuple[int,
           ?decision a hg:Decision ; hg:partOfTask ?task ; hg:status ?status ; hg:ruleFile "decide.lp" } }""",
                      {"task": outcome.task})
     assert len(rows) == outcome.decisions
-    statuses = sorted(((int(r["decision"].value.rsplit("/", 1)[-1]), r["status"].value)
-                       for r in rows))
+    statuses = sorted((int(r["decision"].value.rsplit("/", 1)[-1]), r["status"].value)
+                       for r in rows)
     # every decision but the last lets the task run on; the last one records how it ended
     assert [s for _, s in statuses] == ["running"] * (len(statuses) - 1) + ["done"]
     assert outcome.status == "done"
