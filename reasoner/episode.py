@@ -27,7 +27,8 @@ from reasoner.world_model import WorldModel, open_world_model
 from sim.camera import CameraModel
 from sim.episode import Episode
 from sim.rig import Rig, RigConfig
-from sim.scenario import Scenario, check_against_model, find_scenario, load_scenario
+from sim.scenario import check_against_model, find_scenario, load_scenario
+from sim.scenario_spec import Scenario
 from sim.scoring import DetectionScore, local_name, outcome, score_detections
 from skills.base import Skill
 from skills.look_around import LookAroundConfig, LookAroundSkill

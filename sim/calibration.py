@@ -25,7 +25,8 @@ from dataclasses import asdict, dataclass, field
 
 from sim.episode import Episode
 from sim.rig import Rig, RigConfig
-from sim.scenario import Scenario, find_scenario, load_scenario
+from sim.scenario import find_scenario, load_scenario
+from sim.scenario_spec import Scenario
 from sim.scoring import score_detections
 from skills.perception import TrussPerception
 from skills.scan import ScanConfig, ScanSkill

@@ -3,22 +3,19 @@
 An :class:`Episode` holds no ranges: every truss has its centre, every tomato its centre, radius
 and colour, every leaf its pose and size, all in metres in the robot base frame. The geometry
 helpers here turn a truss centre into a cluster of tomatoes whose centroid is exactly that centre,
-and a leaf that ``occludes`` a truss into a plate hanging in front of it.
+and a leaf that ``occludes`` a truss into a plate hanging in front of it. Episodes are sampled
+from a scenario by :meth:`sim.scenario_spec.Scenario.episode`; this module imports no other of sim.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 
-if TYPE_CHECKING:
-    from sim.scenario import Scenario
-
-Vec3 = tuple[float, float, float]
+from skills.types import Vec3
 
 TRUSS_OFFSET = 0.08
 """Distance (m) of a truss centre from the stem axis (DESIGN §6)."""
@@ -210,77 +207,4 @@ def leaf_in_front(
         size=size,
         yaw=yaw,
         occludes=truss.model,
-    )
-
-
-def sample_episode(scenario: Scenario, index: int, seed: int) -> Episode:
-    """Draw episode ``index`` of ``scenario`` from ``numpy.random.default_rng(seed)``.
-
-    All random values are drawn in file order (plant, trusses, then leaves), so an episode
-    depends only on the scenario and the seed.
-    """
-    rng = np.random.default_rng(seed)
-    plant = scenario.plant
-    stem = (plant.position[0].sample(rng), plant.position[1].sample(rng))
-    stem_height = plant.stem_height.sample(rng)
-    stem_radius = plant.stem_radius.sample(rng)
-    raw = []
-    for truss in scenario.trusses:
-        ref = truss.above[int(rng.integers(len(truss.above)))] if truss.above else None
-        base = truss.height.sample(rng) if truss.height is not None else None
-        spacing = truss.spacing.sample(rng) if truss.spacing is not None else 0.0
-        azimuth = truss.azimuth.sample(rng)
-        xy = (truss.position[0].sample(rng), truss.position[1].sample(rng)) \
-            if truss.position is not None else None
-        raw.append((ref, base, spacing, azimuth, xy, truss.tomatoes.sample(rng)))
-    by_model = {t.model: i for i, t in enumerate(scenario.trusses) if t.model is not None}
-    heights: dict[int, float] = {}
-
-    def height(i: int) -> float:
-        if i not in heights:
-            ref, base, spacing, *_ = raw[i]
-            heights[i] = base if base is not None else height(by_model[str(ref)]) + spacing
-        return heights[i]
-
-    trusses = []
-    for i, truss in enumerate(scenario.trusses):
-        _, _, _, azimuth, xy, count = raw[i]
-        z = height(i)
-        if xy is None:
-            center = stem_truss_center(stem, z, azimuth)
-            outward = math.atan2(center[1] - stem[1], center[0] - stem[0])
-        else:
-            center = (xy[0], xy[1], z)
-            outward = math.atan2(-xy[1], -xy[0]) + azimuth
-        tomatoes = truss_tomatoes(rng, center, outward, count,
-                                  (truss.radius.low, truss.radius.high))
-        trusses.append(TrussInstance(truss.model, center, z, azimuth if xy is None else None,
-                                     tomatoes))
-    leaves: list[LeafInstance] = []
-    for leaf in scenario.leaves:
-        if leaf.center is not None:
-            size = (leaf.size[0].sample(rng), leaf.size[1].sample(rng))
-            center = (leaf.center[0].sample(rng), leaf.center[1].sample(rng),
-                      leaf.center[2].sample(rng))
-            leaves.append(LeafInstance(center, size, leaf.yaw.sample(rng)))
-            continue
-        chosen = rng.choice(len(leaf.occludes), size=leaf.choose, replace=False)
-        for k in sorted(int(c) for c in chosen):
-            leaves.append(leaf_in_front(
-                trusses[by_model[leaf.occludes[k]]],
-                size=(leaf.size[0].sample(rng), leaf.size[1].sample(rng)),
-                distance=leaf.distance.sample(rng),
-                lateral=leaf.offset[0].sample(rng),
-                vertical=leaf.offset[1].sample(rng),
-            ))
-    return Episode(
-        scenario=scenario.name,
-        index=index,
-        seed=seed,
-        prior=scenario.prior,
-        stem_position=stem,
-        stem_height=stem_height,
-        trusses=tuple(trusses),
-        leaves=tuple(leaves),
-        stem_radius=stem_radius,
     )

@@ -3,7 +3,9 @@
 A scenario is a TOML file in the format of DESIGN §6. Every number may be a fixed value or a
 ``[low, high]`` range, sampled uniformly per episode from ``numpy.random.default_rng(seed + i)``;
 a vector (``position``, ``size``...) is a list whose elements are values or ranges. Positions are
-metres in the robot base frame; heights are metres above the stem base (z = 0).
+metres in the robot base frame; heights are metres above the stem base (z = 0). This module finds
+and loads the files; :mod:`sim.scenario_parser` validates them into the value types of
+:mod:`sim.scenario_spec`, which sample the episodes of :mod:`sim.episode`.
 
 Keys beyond the minimal form of DESIGN §6 (all optional):
 
@@ -32,115 +34,15 @@ from __future__ import annotations
 
 import tomllib
 from collections.abc import Iterable
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
-
-import numpy as np
 
 from reasoner.errors import InputError, ScenarioError
 from reasoner.resources import plant_model_path
-from sim.episode import Episode, sample_episode
+from sim.scenario_parser import ScenarioParser
+from sim.scenario_spec import Scenario
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
-
-
-@dataclass(frozen=True)
-class Param:
-    """A number that is fixed (``low == high``) or sampled uniformly from ``[low, high]``."""
-
-    low: float
-    high: float
-
-    @property
-    def fixed(self) -> bool:
-        """True if the value does not vary between episodes."""
-        return self.low == self.high
-
-    def sample(self, rng: np.random.Generator) -> float:
-        """One value; a fixed value draws nothing from ``rng``."""
-        return self.low if self.fixed else float(rng.uniform(self.low, self.high))
-
-
-@dataclass(frozen=True)
-class IntParam:
-    """An integer that is fixed or sampled uniformly from the inclusive ``[low, high]``."""
-
-    low: int
-    high: int
-
-    def sample(self, rng: np.random.Generator) -> int:
-        """One value; a fixed value draws nothing from ``rng``."""
-        return self.low if self.low == self.high else int(rng.integers(self.low, self.high + 1))
-
-
-@dataclass(frozen=True)
-class PlantSpec:
-    """The ``[plant]`` table: stem base position (robot frame) and stem size."""
-
-    position: tuple[Param, Param]
-    stem_height: Param
-    stem_radius: Param = Param(0.012, 0.012)
-
-
-@dataclass(frozen=True)
-class TrussSpec:
-    """One ``[[truss]]`` table, unsampled.
-
-    Exactly one of ``height`` and (``above``, ``spacing``) is set; ``position`` is set exactly
-    for extra trusses (``model`` None).
-    """
-
-    model: str | None
-    height: Param | None
-    above: tuple[str, ...]
-    spacing: Param | None
-    azimuth: Param
-    position: tuple[Param, Param] | None
-    tomatoes: IntParam
-    radius: Param
-
-
-@dataclass(frozen=True)
-class LeafSpec:
-    """One ``[[leaf]]`` table, unsampled: in front of trusses, or at an explicit pose."""
-
-    occludes: tuple[str, ...]
-    choose: int
-    size: tuple[Param, Param]
-    distance: Param
-    offset: tuple[Param, Param]
-    center: tuple[Param, Param, Param] | None
-    yaw: Param
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """A parsed, validated scenario file; :meth:`episode` samples concrete episodes."""
-
-    name: str
-    description: str
-    prior: str
-    episodes: int
-    seed: int
-    plant: PlantSpec
-    trusses: tuple[TrussSpec, ...]
-    leaves: tuple[LeafSpec, ...]
-    path: Path | None = None
-    prior_path: Path | None = field(default=None, compare=False)
-
-    def model_names(self) -> set[str]:
-        """Every model-truss name this scenario refers to."""
-        names = {t.model for t in self.trusses if t.model is not None}
-        for truss in self.trusses:
-            names.update(truss.above)
-        for leaf in self.leaves:
-            names.update(leaf.occludes)
-        return names
-
-    def episode(self, index: int, seed: int | None = None) -> Episode:
-        """Sample episode ``index`` from ``seed + index`` (the scenario's seed by default)."""
-        base = self.seed if seed is None else seed
-        return sample_episode(self, index, base + index)
 
 
 def load_scenario(path: str | Path, *, check_prior: bool = True) -> Scenario:
@@ -163,8 +65,6 @@ def load_scenario(path: str | Path, *, check_prior: bool = True) -> Scenario:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError(f"{path}: TOML syntax error: {error}") from error
-    from sim.scenario_parser import ScenarioParser  # it builds the specs defined here
-
     scenario = ScenarioParser(path).scenario(data)
     if check_prior:
         prior = Path(scenario.prior)

@@ -1,4 +1,4 @@
-"""Validation of scenario files: from the TOML dict to a :class:`sim.scenario.Scenario`.
+"""Validation of scenario files: from the TOML dict to a :class:`sim.scenario_spec.Scenario`.
 
 Every check names the file, the table (``[[truss]] #2``) and the key, so a user can fix the file
 from the message alone. The format itself is documented in :mod:`sim.scenario`.
@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from reasoner.errors import ScenarioError
-from sim.scenario import IntParam, LeafSpec, Param, PlantSpec, Scenario, TrussSpec
+from sim.scenario_spec import IntParam, LeafSpec, Param, PlantSpec, Scenario, TrussSpec
 
 _TOP_KEYS = {"name", "description", "prior", "episodes", "seed", "plant", "truss", "leaf"}
 _PLANT_KEYS = {"position", "stem_height", "stem_radius"}
