@@ -1,6 +1,6 @@
 """Wall time of one simulated episode per situation, and where it goes.
 
-Runs episodes of the shipped scenarios with ``reasoner.episode.run_episode`` and splits each
+Runs episodes of the shipped scenarios with ``sim.run.run_episode`` and splits each
 episode's wall time into simulation (moving the arm by IK and rendering RGB-D images), perception
 (tomato detection, tracking, clustering), world-model queries, rules (clingo decisions), and
 association (facts, solving, writing the hypotheses); "other" is setup (loading and validating
@@ -20,10 +20,10 @@ import sys
 from pathlib import Path
 
 try:
-    from reasoner.episode import run_episode
+    from sim.run import run_episode
 except ImportError:  # run from a checkout without installing
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from reasoner.episode import run_episode
+    from sim.run import run_episode
 
 from sim.scenario import load_scenario, shipped_scenarios
 

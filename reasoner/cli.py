@@ -18,7 +18,7 @@ import csv
 import io
 import json
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 import pyoxigraph as ox
@@ -169,15 +169,25 @@ def cmd_dump(args: argparse.Namespace) -> int:
     return 0
 
 
-def _lazy(module: str, function: str) -> Callable[[argparse.Namespace], int]:
-    def run(args: argparse.Namespace) -> int:
-        import importlib
+# The simulator's jobs: the only place the reasoner loads sim (and so pybullet), on demand.
 
-        command: Callable[[argparse.Namespace], int] = getattr(
-            importlib.import_module(module), function)
-        return command(args)
 
-    return run
+def cmd_run(args: argparse.Namespace) -> int:
+    from sim import run
+
+    return run.cmd_run(args)
+
+
+def cmd_sim(args: argparse.Namespace) -> int:
+    from sim import run
+
+    return run.cmd_sim(args)
+
+
+def cmd_experiment(args: argparse.Namespace) -> int:
+    from sim import experiment
+
+    return experiment.cmd_experiment(args)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -228,7 +238,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--save-images", metavar="DIR", help="save every camera image as PNG")
     p.add_argument("--width", type=int, default=320, help="image width (height = 3/4)")
     p.add_argument("--plant", help="plant name in the world model (default: the scenario's prior)")
-    p.set_defaults(func=_lazy("reasoner.episode", "cmd_run"))
+    p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("sim", help="run one skill alone on one episode of a scenario")
     p.add_argument("--scenario", metavar="FILE", required=True)
@@ -240,7 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--save-images", metavar="DIR")
     p.add_argument("--width", type=int, default=320)
     p.add_argument("--truss", help="Skill B: the model truss to look for (default: the lowest)")
-    p.set_defaults(func=_lazy("reasoner.episode", "cmd_sim"))
+    p.set_defaults(func=cmd_sim)
 
     p = sub.add_parser("experiment", help="reproduce the paper's Table I and Fig. 9")
     p.add_argument("--situations", help="comma-separated situation names (default: all)")
@@ -252,7 +262,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--design-time-perception", action="store_true",
                    help="perception as configured at design time (the paper's): do not split "
                         "clusters by the model's tomatoes per truss")
-    p.set_defaults(func=_lazy("reasoner.experiment", "cmd_experiment"))
+    p.set_defaults(func=cmd_experiment)
     return parser
 
 

@@ -1,4 +1,4 @@
-"""Where the data files (ontology, plant models, rules, queries, scenarios) live.
+"""Where the data files (ontology, plant models, rules, queries) live.
 
 Data is found relative to the code, never relative to the current directory. In a source checkout
 (or an editable install) ``ontology/`` and ``rules/`` sit beside the packages; in a wheel they are
@@ -45,11 +45,6 @@ def rule_file(name: str) -> Path:
 def queries_dir() -> Path:
     """The folder of the SPARQL queries run by the :mod:`reasoner.world_model` package."""
     return _PACKAGE / "world_model" / "queries"
-
-
-def scenarios_dir() -> Path:
-    """The folder of the shipped scenario TOML files."""
-    return _PACKAGE.parent / "sim" / "scenarios"
 
 
 def plant_models() -> dict[str, Path]:

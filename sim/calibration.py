@@ -15,33 +15,29 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import functools
 import json
 import statistics
 import sys
-import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 
-from sim.episode import Episode
+from reasoner.rig_skills import RigSkills
+from reasoner.skill_request import scan_request
+from reasoner.world_model import WorldModel
+from sim.paper import paper_rows
 from sim.rig import Rig, RigConfig
 from sim.scenario import find_scenario, load_scenario
 from sim.scenario_spec import Scenario
 from sim.scoring import score_detections
-from skills.perception import TrussPerception
-from skills.scan import ScanConfig, ScanSkill
-from skills.types import MoveResult, RGBDImage, Vec3
-
-PAPER_SKILL_A = {
-    "1": (97, 97), "2.1": (98, 67), "2.2": (100, 67), "2.3": (91, 33),
-    "3.1": (90, 88), "3.2": (90, 86), "3.3": (98, 75),
-}
-"""The paper's Table I, Skill A row: (precision, recall) in percent per situation."""
 
 
 @dataclass
 class SituationResult:
-    """Skill A's aggregated score over the episodes of one situation."""
+    """Skill A's aggregated score over the episodes of one situation.
+
+    The times are means: per reached viewpoint (the whole skill), per move of the arm, per
+    capture, and per image for perception (detection, tracking and clustering).
+    """
 
     situation: str
     episodes: int
@@ -54,93 +50,43 @@ class SituationResult:
     ms_move: float
     ms_capture: float
     ms_detect: float
-    paper: tuple[int, int] | None = None
+    paper: tuple[float, float] | None = None
 
 
-@dataclass
-class _Timer:
-    move: list[float] = field(default_factory=list)
-    capture: list[float] = field(default_factory=list)
-    detect: list[float] = field(default_factory=list)
-
-
-class _TimedRig:
-    """Duck-typed wrapper that times the rig's calls."""
-
-    def __init__(self, rig: Rig, timer: _Timer) -> None:
-        self.rig = rig
-        self.timer = timer
-
-    def move_camera(self, position: Vec3, look_at: Vec3) -> MoveResult:
-        start = time.perf_counter()
-        result = self.rig.move_camera(position, look_at)
-        self.timer.move.append(time.perf_counter() - start)
-        return result
-
-    def capture(self) -> RGBDImage:
-        start = time.perf_counter()
-        image = self.rig.capture()
-        self.timer.capture.append(time.perf_counter() - start)
-        return image
-
-    def fov(self) -> tuple[float, float]:
-        return self.rig.fov()
-
-
-class _TimedPerception(TrussPerception):
-    timer: _Timer | None = None
-
-    def add_image(self, image: RGBDImage) -> None:
-        start = time.perf_counter()
-        super().add_image(image)
-        if self.timer is not None:
-            self.timer.detect.append(time.perf_counter() - start)
-
-
-def scan_config(prior: str, episode: Episode, fov: tuple[float, float]) -> ScanConfig:
-    """Skill A's configuration from the plant model, as the query machine would build it.
-
-    The region of interest runs from the lowest predicted truss to the highest predicted
-    leaf-removal level (plant-frame heights, shifted by the stem base z = 0 to the robot frame).
-    """
-    z_low, z_high = _model_roi(prior)
-    return ScanConfig(stem_axis=episode.stem_position, z_low=z_low, z_high=z_high, fov=fov)
-
-
-@functools.cache
-def _model_roi(prior: str) -> tuple[float, float]:
-    from reasoner.world_model import WorldModel
-
-    with WorldModel() as wm:
-        plant = wm.load_plant(prior)
-        return min(t.z_min for t in wm.trusses(plant)), wm.leaf_deck(plant).z_max
+def paper_skill_a() -> dict[str, tuple[float, float]]:
+    """The paper's Table I, Skill A row: (precision, recall) in percent per situation."""
+    return {name: (row["precision_a"], row["recall_a"]) for name, row in paper_rows().items()}
 
 
 def calibrate(scenario: Scenario, episodes: int, rig: Rig) -> SituationResult:
-    """Run Skill A on the first ``episodes`` episodes of ``scenario`` and score it."""
-    timer = _Timer()
-    perception = _TimedPerception()
-    perception.timer = timer
-    skill = ScanSkill(perception)
-    timed = _TimedRig(rig, timer)
+    """Run Skill A on the first ``episodes`` episodes of ``scenario`` and score it.
+
+    Skill A is configured as the query machine configures it (its region of interest from the
+    plant model, through the world model) and runs with the design-time perception.
+    """
+    skills = RigSkills(rig, split_merged=False)
     correct = detections = found = trusses = unreachable = 0
     viewpoints: list[int] = []
-    total = 0.0
-    for index in range(min(episodes, scenario.episodes)):
-        episode = scenario.episode(index)
-        rig.load(episode)
-        skill.configure(scan_config(scenario.prior, episode, rig.fov()))
-        start = time.perf_counter()
-        result = skill.execute(timed)
-        total += time.perf_counter() - start
-        score = score_detections([d.position for d in result.detections], episode.ground_truth())
-        correct += score.correct_detections
-        detections += score.detections
-        found += score.detected_trusses
-        trusses += score.trusses
-        viewpoints.append(result.reached_viewpoints)
-        unreachable += result.events.count("unreachable_viewpoint")
+    with WorldModel() as wm:
+        plant = wm.load_plant(scenario.prior_path or scenario.prior)
+        scan = next(s for s in wm.skills() if s.capability == "RegionScan")
+        for index in range(min(episodes, scenario.episodes)):
+            episode = scenario.episode(index)
+            rig.load(episode)
+            wm.set_plant_pose(plant, [*episode.stem_position, 0.0])
+            skills.scan(scan_request(wm, plant, scan))
+            result = skills.results[-1]
+            score = score_detections([d.position for d in result.detections],
+                                     episode.ground_truth())
+            correct += score.correct_detections
+            detections += score.detections
+            found += score.detected_trusses
+            trusses += score.trusses
+            viewpoints.append(result.reached_viewpoints)
+            unreachable += result.events.count("unreachable_viewpoint")
     reached = max(1, sum(viewpoints))
+    timed = skills.timed
+    images = len(timed.captures)
     return SituationResult(
         situation=scenario.name,
         episodes=len(viewpoints),
@@ -149,11 +95,11 @@ def calibrate(scenario: Scenario, episodes: int, rig: Rig) -> SituationResult:
         detections=detections,
         viewpoints=statistics.fmean(viewpoints) if viewpoints else 0.0,
         unreachable=unreachable,
-        ms_per_viewpoint=1000.0 * total / reached,
-        ms_move=1000.0 * statistics.fmean(timer.move) if timer.move else 0.0,
-        ms_capture=1000.0 * statistics.fmean(timer.capture) if timer.capture else 0.0,
-        ms_detect=1000.0 * statistics.fmean(timer.detect) if timer.detect else 0.0,
-        paper=PAPER_SKILL_A.get(scenario.name),
+        ms_per_viewpoint=1000.0 * skills.seconds / reached,
+        ms_move=1000.0 * statistics.fmean(timed.moves) if timed.moves else 0.0,
+        ms_capture=1000.0 * statistics.fmean(timed.captures) if images else 0.0,
+        ms_detect=1000.0 * (skills.seconds - timed.seconds) / images if images else 0.0,
+        paper=paper_skill_a().get(scenario.name),
     )
 
 
@@ -162,10 +108,10 @@ def format_table(results: Sequence[SituationResult]) -> str:
     lines = ["situation  episodes  precision (paper)  recall (paper)  viewpoints  unreachable"
              "  ms/viewpoint (move capture detect)"]
     for r in results:
-        paper_p, paper_r = r.paper if r.paper else ("-", "-")
+        paper_p, paper_r = (f"{v:g}" for v in r.paper) if r.paper else ("-", "-")
         lines.append(
-            f"{r.situation:>9}  {r.episodes:>8}  {r.precision:>9.0f} {paper_p!s:>7}"
-            f"  {r.recall:>6.0f} {paper_r!s:>7}  {r.viewpoints:>10.1f}  {r.unreachable:>11}"
+            f"{r.situation:>9}  {r.episodes:>8}  {r.precision:>9.0f} {paper_p:>7}"
+            f"  {r.recall:>6.0f} {paper_r:>7}  {r.viewpoints:>10.1f}  {r.unreachable:>11}"
             f"  {r.ms_per_viewpoint:>12.0f} ({r.ms_move:.0f} {r.ms_capture:.0f}"
             f" {r.ms_detect:.0f})")
     return "\n".join(lines)
@@ -176,7 +122,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m sim.calibration", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=10, help="episodes per situation")
-    parser.add_argument("--situations", nargs="*", default=list(PAPER_SKILL_A),
+    parser.add_argument("--situations", nargs="*", default=list(paper_skill_a()),
                         help="scenario names or files (default: 1 to 3.3)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     args = parser.parse_args(argv)

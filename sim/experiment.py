@@ -19,21 +19,20 @@ from collections.abc import Iterable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from tqdm import tqdm
 
 from reasoner.errors import HypographError, InputError
+from sim.paper import paper_rows
+from sim.report import Report
 from sim.scenario import load_scenario, shipped_scenarios
 
-Report = dict[str, Any]
-PAPER_TABLE = Path(__file__).resolve().parent.parent / "sim" / "data" / "paper_table1.csv"
 OUTCOMES = ("true", "undetermined", "false", "error")
 
 
 def run_one(path: str, episode: int, width: int, split_merged: bool = True) -> Report:
     """Run one episode in a worker; an exception becomes an error record."""
-    from reasoner.episode import run_episode
+    from sim.run import run_episode
 
     try:
         return run_episode(path, episode, width=width, split_merged=split_merged)
@@ -99,13 +98,6 @@ def summarise(situation: str, reports: Sequence[Report]) -> Row:
         viewpoints_mean=mean, viewpoints_std=std, outcomes=outcomes,
         seconds_mean=sum(r["seconds"]["total"] for r in ok) / len(ok) if ok else math.nan,
     )
-
-
-def paper_rows() -> dict[str, dict[str, float]]:
-    """The paper's Table I, by situation."""
-    lines = [line for line in PAPER_TABLE.read_text().splitlines() if not line.startswith("#")]
-    return {r["situation"]: {k: float(v) for k, v in r.items() if k != "situation"}
-            for r in csv.DictReader(lines)}
 
 
 def _fmt(value: float, digits: int = 0) -> str:

@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 
 from reasoner.cli import main
-from reasoner.experiment import read_episodes, run_experiment, summarise, table_markdown
+from sim.experiment import read_episodes, run_experiment, summarise, table_markdown
 
 
 def _report(

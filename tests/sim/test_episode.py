@@ -8,10 +8,15 @@ import jsonschema
 import pytest
 from pyoxigraph import NamedNode
 
-from reasoner.episode import format_report, run_episode
-from reasoner.resources import scenarios_dir
+import reasoner.errors
+import sim.run
+from reasoner.cli import main
 from reasoner.vocabulary import GROUND_TRUTH_GRAPH
 from reasoner.world_model import WorldModel
+from sim.report import format_report
+from sim.run import run_episode
+from sim.scenario import SCENARIO_DIR
+from skills.errors import SkillError
 from tests.conftest import DATA
 
 WIDTH = 160
@@ -51,7 +56,7 @@ REPORT_SCHEMA: dict[str, Any] = {   # DESIGN §7; extra keys are allowed
 
 
 def _run(name: str, episode: int = 0, **kw: Any) -> dict[str, Any]:
-    return run_episode(scenarios_dir() / f"situation_{name}.toml", episode, width=WIDTH, **kw)
+    return run_episode(SCENARIO_DIR / f"situation_{name}.toml", episode, width=WIDTH, **kw)
 
 
 @pytest.mark.parametrize(("situation", "episode"), [("1", 0), ("2_1", 0), ("3_2", 0), ("4", 0)])
@@ -121,3 +126,18 @@ def test_two_plants_share_one_endpoint_and_their_episodes_stay_apart(oxigraph_se
             assert [d.iri.value for d in wm.detections(task)] == [d["id"] for d in report["detections"]]
             concluded = wm.conclusion(task)
             assert concluded is not None and concluded[0].value == report["conclusion"]["hypothesis"]
+
+
+def test_a_failing_skill_is_one_line_on_the_command_line(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The skills raise their own error (they import nothing of the reasoner); the CLI prints it
+    # like every other user-facing error.
+    def failing(args: Any) -> int:
+        raise SkillError("the rig failed to capture an image: camera unplugged")
+
+    monkeypatch.setattr(sim.run, "cmd_run", failing)
+    assert main(["run"]) == 1
+    assert capsys.readouterr().err == (
+        "hypograph: error: the rig failed to capture an image: camera unplugged\n")
+    assert SkillError is reasoner.errors.SkillError

@@ -1,0 +1,44 @@
+"""The ground truth of a simulated episode, as quads for the world model's ground-truth graph.
+
+Only the simulator knows where the trusses really are. It writes them into their own named graph
+(``GROUND_TRUTH_GRAPH``) with the world model's generic insert, so a stored episode can be scored
+afterwards; the reasoning never reads that graph.
+
+Example:
+    >>> quads = ground_truth_quads("p1", [("truss1", (0.87, 0.0, 0.36)), (None, (0.9, 0.2, 0.5))])
+    >>> len(quads)  # six per truss, and the model truss it realises (none for an extra one)
+    13
+    >>> [q.object.value for q in quads if q.predicate.value.endswith("#target")]
+    ['https://w3id.org/hypograph/plant/p1/truss1']
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from pyoxigraph import Literal, NamedNode, Quad
+
+from reasoner.vocabulary import GROUND_TRUTH_GRAPH, HG, RDF_TYPE, ROBOT_FRAME, plant_base
+from skills.types import Vec3
+
+
+def ground_truth_quads(plant: str, trusses: Sequence[tuple[str | None, Vec3]]) -> list[Quad]:
+    """The real truss centres of ``plant`` (robot frame) as connections from the robot frame.
+
+    Args:
+        plant: the plant's name in the world model.
+        trusses: ``(model truss name or None for an extra truss, centre)`` of every truss, as
+            :meth:`sim.episode.Episode.ground_truth` gives them.
+    """
+    g = GROUND_TRUTH_GRAPH
+    q = []
+    for i, (name, xyz) in enumerate(trusses):
+        node = NamedNode(f"{plant_base(plant)}groundTruth/{i}")
+        q += [Quad(node, RDF_TYPE, HG.GeometricConnection, g),
+              Quad(node, HG.source, ROBOT_FRAME, g), Quad(node, HG.expressedIn, ROBOT_FRAME, g),
+              Quad(node, HG.x, Literal(float(xyz[0])), g),
+              Quad(node, HG.y, Literal(float(xyz[1])), g),
+              Quad(node, HG.z, Literal(float(xyz[2])), g)]
+        if name is not None:
+            q.append(Quad(node, HG.target, NamedNode(plant_base(plant) + name), g))
+    return q

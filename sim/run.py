@@ -1,0 +1,188 @@
+"""The main job on the simulator: one episode of the task (``hypograph run``), or one skill
+alone (``hypograph sim``).
+
+Glue only: a scenario is sampled into an episode, the pybullet rig is built, the world model gets
+the prior plant model, the plant's pose (as the robot's localisation would give it) and, in its
+own graph, the ground truth; then the query machine runs the skills through the rig's executors
+(:class:`reasoner.rig_skills.RigSkills`). The report is built and scored in :mod:`sim.report`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from reasoner.errors import InputError
+from reasoner.query_machine import QueryMachine
+from reasoner.rig_skills import RigSkills
+from reasoner.skill_request import look_request, scan_request
+from reasoner.world_model import WorldModel, open_world_model
+from sim.camera import CameraModel
+from sim.episode import Episode
+from sim.ground_truth import ground_truth_quads
+from sim.report import Report, build_report, format_report
+from sim.rig import Rig, RigConfig
+from sim.scenario import check_against_model, find_scenario, load_scenario
+from sim.scenario_spec import Scenario
+from sim.scoring import score_detections
+from skills.types import RGBDImage
+
+DEFAULT_SCENARIO = "situation_2_1"
+
+
+@dataclass
+class EpisodeSetup:
+    """A world model with the prior and the pose of the plant, and the sampled episode."""
+
+    wm: WorldModel
+    plant: str
+    scenario: Scenario
+    episode: Episode
+
+
+def setup_episode(
+    scenario_file: str | Path, episode: int = 0, seed: int | None = None, *,
+    store: str | None = None, endpoint: str | None = None, plant: str | None = None,
+) -> EpisodeSetup:
+    """Load the scenario, sample the episode, and prepare the world model for it."""
+    scenario = load_scenario(find_scenario(scenario_file))
+    sampled = scenario.episode(episode, seed)
+    wm = open_world_model(store=store, endpoint=endpoint)
+    name = wm.load_plant(scenario.prior_path or scenario.prior, plant)
+    check_against_model(scenario, [t.name for t in wm.trusses(name)])
+    # the plant's pose enters as the robot's localisation would give it; the trusses never do
+    wm.set_plant_pose(name, [*sampled.stem_position, 0.0])
+    wm.insert(ground_truth_quads(name, sampled.ground_truth()))
+    return EpisodeSetup(wm, name, scenario, sampled)
+
+
+def run_episode(
+    scenario_file: str | Path = DEFAULT_SCENARIO, episode: int = 0, seed: int | None = None, *,
+    store: str | None = None, endpoint: str | None = None, plant: str | None = None,
+    gui: bool = False, width: int = 320, save_images: str | None = None,
+    on_step: Callable[[str], None] | None = None, split_merged: bool = True,
+) -> Report:
+    """Run one episode and return its report (the JSON object of DESIGN §7, plus extras).
+
+    ``split_merged=False`` runs the perception as configured at design time (the paper's),
+    without splitting clusters that hold more tomatoes than the model's trusses carry.
+    """
+    start = time.perf_counter()
+    setup = setup_episode(scenario_file, episode, seed, store=store, endpoint=endpoint,
+                          plant=plant)
+    camera = CameraModel(width=width, height=width * 3 // 4)
+    with setup.wm as wm, Rig(setup.episode, RigConfig(camera=camera, gui=gui)) as rig:
+        skills = RigSkills(rig, keep_images=save_images is not None, split_merged=split_merged)
+        task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}")
+        machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step)
+        result = machine.run(task)
+        report = build_report(wm, result, setup.plant, setup.episode)
+        report["seconds"] = {
+            "total": round(time.perf_counter() - start, 3),
+            "skills": round(skills.seconds, 3),
+            "simulation": round(skills.timed.seconds, 3),
+            "perception": round(skills.seconds - skills.timed.seconds, 3),
+            "queries": round(result.timing.queries, 4),
+            "rules": round(result.timing.rules, 4),
+            "association": round(result.timing.association, 4),
+        }
+        if save_images:
+            report["images"] = _save_images(Path(save_images), skills.images)
+    return report
+
+
+def _save_images(folder: Path, images: list[tuple[str, RGBDImage]]) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, image in images:
+        path = folder / f"{name}_rgb.png"
+        plt.imsave(path, image.rgb)
+        plt.imsave(folder / f"{name}_depth.png", image.depth, cmap="viridis")
+        written.append(str(path))
+    return written
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    """``hypograph run``."""
+    report = run_episode(
+        args.scenario or DEFAULT_SCENARIO, args.episode, args.seed, store=args.store,
+        endpoint=args.endpoint, plant=args.plant, gui=args.gui, width=args.width,
+        save_images=args.save_images,
+        on_step=None if args.json else (lambda line: print(f"… {line}", file=sys.stderr)),
+    )
+    print(json.dumps(report, indent=2) if args.json else format_report(report))
+    return 0
+
+
+def cmd_sim(args: argparse.Namespace) -> int:
+    """``hypograph sim``: one skill alone on one episode, detections beside the ground truth."""
+    setup = setup_episode(args.scenario, args.episode, args.seed)
+    camera = CameraModel(width=args.width, height=args.width * 3 // 4)
+    with setup.wm as wm, Rig(setup.episode, RigConfig(camera=camera, gui=args.gui)) as rig:
+        skills = RigSkills(rig, keep_images=args.save_images is not None)
+        by_capability = {s.capability: s for s in wm.skills()}
+        if args.skill == "A":
+            request = scan_request(wm, setup.plant, by_capability["RegionScan"])
+            skills.scan(request)
+        else:
+            names = {t.name: t for t in wm.trusses(setup.plant)}
+            truss = names.get(args.truss or next(iter(names)))
+            if truss is None:
+                raise InputError(f"unknown model truss {args.truss!r} (model: {', '.join(names)})")
+            request = look_request(wm, setup.plant, by_capability["TargetedLook"], truss.iri,
+                                   (truss.z_min, truss.z_max))
+            skills.look_around(request)
+        result = skills.results[-1]
+        truth = setup.episode.ground_truth()
+        score = score_detections([d.position for d in result.detections], truth)
+        out: Report = {
+            "scenario": setup.scenario.name, "episode": setup.episode.index,
+            "seed": setup.episode.seed, "skill": args.skill,
+            "viewpoints": [{"position": list(v.position), "reached": v.reached, "reason": v.reason}
+                           for v in result.viewpoints],
+            "events": list(result.events),
+            "detections": [{"position": [round(c, 4) for c in d.position],
+                            "spread": round(d.spread, 4), "tomatoes": d.n_tomatoes}
+                           for d in result.detections],
+            "ground_truth": [{"truss": n, "position": [round(c, 4) for c in p]} for n, p in truth],
+            "evaluation": {"precision": round(score.precision, 4), "recall": round(score.recall, 4)},
+        }
+        if args.save_images:
+            out["images"] = _save_images(Path(args.save_images), skills.images)
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print(_format_sim(out))
+    return 0
+
+
+def _format_sim(out: Mapping[str, Any]) -> str:
+    reached = sum(v["reached"] for v in out["viewpoints"])
+    lines = [f"scenario {out['scenario']}, episode {out['episode']}: Skill {out['skill']}, "
+             f"{reached}/{len(out['viewpoints'])} viewpoints reached, events "
+             f"{', '.join(out['events'])}", "", "detections (robot frame, m)      ground truth"]
+    dets = [d["position"] for d in out["detections"]]
+    truth = out["ground_truth"]
+    for i in range(max(len(dets), len(truth))):
+        left = "x {:6.3f} y {:6.3f} z {:6.3f}".format(*dets[i]) if i < len(dets) else ""
+        right = ""
+        if i < len(truth):
+            right = "{:8s} x {:6.3f} y {:6.3f} z {:6.3f}".format(
+                truth[i]["truss"] or "extra", *truth[i]["position"])
+        lines.append(f"  {left:30s}  {right}")
+    ev = out["evaluation"]
+    lines.append(f"\nprecision {ev['precision']:.2f}, recall {ev['recall']:.2f}")
+    if "images" in out:
+        lines.append(f"images: {len(out['images'])} saved")
+    return "\n".join(lines)
