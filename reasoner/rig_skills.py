@@ -18,6 +18,14 @@ Example, on a rig that reaches nothing:
     >>> rig = TimedRig(Unreachable())
     >>> rig.move_camera((0.5, 0.0, 0.4), (0.9, 0.0, 0.4)).reached, len(rig.moves)
     (False, 1)
+
+and what the world model records of a look that saw nothing between 0.3 and 0.5 m:
+    >>> from skills.types import SkillResult
+    >>> result = SkillResult("B", viewpoints=(), detections=(), events=("nothing_seen",),
+    ...                      covered_z=(0.3, 0.5), covered_bands=((0.3, 0.5),))
+    >>> record = execution_record(NamedNode("urn:example:skill"), result)
+    >>> record.events, record.covered
+    (['nothing_seen'], [(0.3, 0.5)])
 """
 
 from __future__ import annotations
@@ -38,7 +46,8 @@ from skills.types import MoveResult, RGBDImage, SkillResult, Vec3
 
 
 def execution_record(skill: NamedNode, result: SkillResult) -> ExecutionRecord:
-    """What the world model records of one execution of ``skill``."""
+    """What the world model records of one execution of ``skill``, with the height bands the
+    camera covered (all that a look which saw nothing can count as empty)."""
     return ExecutionRecord(
         skill=skill,
         viewpoints=[ViewpointRecord(v.position, v.look_at, v.reached, v.reason)
@@ -46,6 +55,7 @@ def execution_record(skill: NamedNode, result: SkillResult) -> ExecutionRecord:
         detections=[DetectionRecord(d.position, d.spread, d.n_tomatoes)
                     for d in result.detections],
         events=[str(e) for e in result.events],
+        covered=list(result.covered_bands),
     )
 
 
