@@ -18,6 +18,7 @@ from pyoxigraph import NamedNode
 from reasoner.records import HypothesisRecord
 from reasoner.resources import rule_file
 from reasoner.rule_engine import Fact, atoms, fact, solve
+from reasoner.skill_request import TOMATO_TOLERANCE
 from reasoner.world_model import WorldModel
 
 _log = logging.getLogger("hypograph")
@@ -70,7 +71,7 @@ class Associator:
 
     def __init__(
         self, wm: WorldModel, plant: str, *, tolerance: float = 0.02, max_hypotheses: int = 32,
-        tomato_tolerance: int = 2,
+        tomato_tolerance: int = TOMATO_TOLERANCE,
     ) -> None:
         if max_hypotheses < 1:
             raise ValueError("max_hypotheses must be at least 1")

@@ -22,6 +22,9 @@ class ModelTruss:
     radial_max: float | None = None
     tomatoes_min: int | None = None
     tomatoes_max: int | None = None
+    tomato_radius_min: float | None = None
+    tomato_radius_max: float | None = None
+    tomato_spacing_max: float | None = None
 
 
 @dataclass(frozen=True)
@@ -108,6 +111,18 @@ class Detection:
     position: XYZ
     spread: float
     tomatoes: int
+
+
+@dataclass(frozen=True)
+class TaskInfo:
+    """A task as read back: its plant (the plant name), label, start and status (the status of
+    its newest decision: running, done or undetermined)."""
+
+    iri: NamedNode
+    plant: str
+    label: str
+    started: str
+    status: str
 
 
 @dataclass(frozen=True)

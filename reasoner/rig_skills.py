@@ -39,8 +39,9 @@ from pyoxigraph import NamedNode
 from reasoner.records import DetectionRecord, ExecutionRecord, ViewpointRecord
 from reasoner.skill_request import SkillRequest
 from skills.base import CameraRig, Skill
+from skills.errors import SkillError
 from skills.look_around import LookAroundConfig, LookAroundSkill
-from skills.perception import TrussPerception
+from skills.perception import DetectorConfig, TomatoDetector, TrussPerception
 from skills.scan import ScanConfig, ScanSkill
 from skills.types import MoveResult, RGBDImage, SkillResult, Vec3
 
@@ -104,9 +105,15 @@ class RigSkills:
     Args:
         rig: the arm and camera, real or simulated.
         keep_images: keep every captured image (for ``--save-images``).
-        tomato_slack: how many tomatoes beyond the most a truss carries a cluster may hold
-            before it is split (a tomato tracked twice).
-        split_merged: split such clusters; off, the perception is the design-time one.
+        split_merged: split a cluster of clearly more tomatoes than a truss carries (the
+            request's ``shape.tomato_tolerance`` beyond the most); off, the perception is the
+            design-time one.
+
+    What the plant model says of the trusses (``request.shape``) configures the skills: the
+    tomato size sets the detector's radius range and the clustering distance, and the distance
+    of a truss from the stem axis sets how near the stem a look's detection must be and the near
+    side at which coverage is computed. A value the model does not state keeps the skill's own
+    default.
 
     Attributes:
         timed: the rig, timed.
@@ -115,10 +122,9 @@ class RigSkills:
         seconds: wall time spent in the skills (rig and perception).
     """
 
-    def __init__(self, rig: CameraRig, *, keep_images: bool = False, tomato_slack: int = 2,
+    def __init__(self, rig: CameraRig, *, keep_images: bool = False,
                  split_merged: bool = True) -> None:
         self.rig = rig
-        self.tomato_slack = tomato_slack
         self.split_merged = split_merged
         self.timed = TimedRig(rig)
         self.keep_images = keep_images
@@ -141,28 +147,61 @@ class RigSkills:
             record.parameters["target"] = " ".join(f"{v:.3f}" for v in request.target)
         return record
 
-    def _perception(self, request: SkillRequest) -> TrussPerception:
-        """Perception configured from the world model: a cluster clearly beyond the tomatoes a
-        truss carries is split (the slack allows a tomato tracked twice)."""
-        if request.tomatoes is None or not self.split_merged:
-            return TrussPerception()
-        low, high = request.tomatoes
-        return TrussPerception(split_above=high + self.tomato_slack, typical=(low + high) / 2)
+    def perception(self, request: SkillRequest) -> TrussPerception:
+        """Perception configured from the plant model: tomatoes of the model's size (a blob
+        within 30 % of its radius range), joined into one truss when closer than its tomato
+        spacing; a cluster clearly beyond the tomatoes a truss carries is split."""
+        shape = request.shape
+        options: dict[str, Any] = {}
+        if shape.tomato_radius is not None:
+            low, high = shape.tomato_radius
+            options["detector"] = TomatoDetector(DetectorConfig(
+                radius_range=(0.7 * low, high / 0.7), typical_radius=(low + high) / 2))
+        if shape.tomato_spacing is not None:
+            options["cluster_distance"] = shape.tomato_spacing
+        if shape.tomatoes is not None and self.split_merged:
+            fewest, most = shape.tomatoes
+            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2}
+        return TrussPerception(**options)
+
+    def scan_config(self, request: SkillRequest) -> ScanConfig:
+        """Skill A's configuration: the requested region, coverage computed at the nearest a
+        truss centre hangs to the camera (the model's largest distance from the stem axis)."""
+        options: dict[str, Any] = {}
+        if request.shape.radial is not None:
+            options["near_side"] = request.shape.radial[1]
+        return ScanConfig(stem_axis=request.stem_axis, z_low=request.z_low, z_high=request.z_high,
+                          fov=self.rig.fov(), **options)
+
+    def look_config(self, request: SkillRequest) -> LookAroundConfig:
+        """Skill B's configuration: the predicted position and range; a detection counts as the
+        truss looked for within a tomato diameter of the model's radial range (a truss seen
+        partly, from the side, has its centroid off to the side by up to about that) and within
+        a tomato radius of the predicted heights (which already allow for measurement error)."""
+        if request.target is None:
+            raise SkillError(f"{request.skill.label}: a targeted look needs a target position")
+        shape = request.shape
+        options: dict[str, Any] = {}
+        tomato = None if shape.tomato_radius is None else shape.tomato_radius[1]
+        if shape.radial is not None:
+            options["near_side"] = shape.radial[1]
+            if tomato is not None:
+                options["radius"] = shape.radial[1] + 2 * tomato
+        if tomato is not None:
+            options["tolerance"] = tomato
+        return LookAroundConfig(stem_axis=request.stem_axis, target=request.target,
+                                z_low=request.z_low, z_high=request.z_high, fov=self.rig.fov(),
+                                **options)
 
     def scan(self, request: SkillRequest) -> ExecutionRecord:
         """Skill A over the requested region of interest."""
-        config = ScanConfig(stem_axis=request.stem_axis, z_low=request.z_low,
-                            z_high=request.z_high, fov=self.rig.fov())
-        skill = ScanSkill(self._perception(request), keep_images=self.keep_images)
-        return self._run(skill, config, request)
+        skill = ScanSkill(self.perception(request), keep_images=self.keep_images)
+        return self._run(skill, self.scan_config(request), request)
 
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
         """Skill B around the requested predicted truss position."""
-        assert request.target is not None
-        config = LookAroundConfig(stem_axis=request.stem_axis, target=request.target,
-                                  z_low=request.z_low, z_high=request.z_high, fov=self.rig.fov())
-        skill = LookAroundSkill(self._perception(request), keep_images=self.keep_images)
-        return self._run(skill, config, request)
+        skill = LookAroundSkill(self.perception(request), keep_images=self.keep_images)
+        return self._run(skill, self.look_config(request), request)
 
     def executors(self) -> dict[str, Callable[[SkillRequest], ExecutionRecord]]:
         """The executors, by the executor names of the skill descriptions."""

@@ -3,12 +3,38 @@ queries (the ROI of a region scan, the predicted range of a targeted look)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from pyoxigraph import NamedNode
 
-from reasoner.records import XYZ, SkillDescription
+from reasoner.records import XYZ, ModelTruss, SkillDescription
 from reasoner.world_model import WorldModel
+
+TOMATO_TOLERANCE = 2
+"""Tomatoes a cluster may count beyond the most a truss carries before it is taken for two
+trusses merged (a tomato tracked twice across viewpoints): the perception splits above it, and
+the association (``tomato_tolerance/1``) rejects such a cluster as one truss."""
+
+
+@dataclass(frozen=True)
+class TrussShape:
+    """What the plant model says a truss looks like, for configuring perception and skills.
+
+    Attributes:
+        radial: distance (m) of a truss centre from the stem axis, fewest to most.
+        tomatoes: tomatoes a truss carries, fewest to most.
+        tomato_radius: radius (m) of its tomatoes, smallest to largest.
+        tomato_spacing: largest distance (m) between the centres of neighbouring tomatoes.
+        tomato_tolerance: tomatoes a cluster may count beyond ``tomatoes[1]`` and still be one
+            truss.
+    """
+
+    radial: tuple[float, float] | None = None
+    tomatoes: tuple[int, int] | None = None
+    tomato_radius: tuple[float, float] | None = None
+    tomato_spacing: float | None = None
+    tomato_tolerance: int = TOMATO_TOLERANCE
 
 
 @dataclass(frozen=True)
@@ -16,7 +42,10 @@ class SkillRequest:
     """What a skill executor is asked to do, configured from world-model queries.
 
     Heights are given both in the robot frame (``z_low``/``z_high``, for moving the camera) and
-    in the plant frame (``looked``, the range a targeted look is aimed at).
+    in the plant frame (``looked``, the range a targeted look is aimed at). ``shape`` is what
+    the plant model says of the trusses looked for (the whole plant for a scan, the target truss
+    for a look); a value the model does not state is None, and the executor falls back to its
+    skill's own default.
     """
 
     skill: SkillDescription
@@ -28,7 +57,7 @@ class SkillRequest:
     hypothesis: NamedNode | None = None
     truss: NamedNode | None = None
     looked: tuple[float, float] | None = None
-    tomatoes: tuple[int, int] | None = None
+    shape: TrussShape = TrussShape()
 
 
 def _stem_axis(wm: WorldModel, plant: str) -> tuple[float, float]:
@@ -36,12 +65,33 @@ def _stem_axis(wm: WorldModel, plant: str) -> tuple[float, float]:
     return x, y
 
 
-def _tomatoes(wm: WorldModel, plant: str) -> tuple[int, int] | None:
-    """The fewest and most tomatoes a truss of the plant carries, if the model says."""
-    trusses = wm.trusses(plant)
-    if any(t.tomatoes_max is None for t in trusses):
+def _span(lows: list[float | None], highs: list[float | None]) -> tuple[float, float] | None:
+    if not highs or any(v is None for v in highs):
         return None
-    return min(t.tomatoes_min or 1 for t in trusses), max(t.tomatoes_max or 1 for t in trusses)
+    return (min(v or 0.0 for v in lows), max(v for v in highs if v is not None))
+
+
+def truss_shape(trusses: Sequence[ModelTruss]) -> TrussShape:
+    """The shape of ``trusses`` taken together: the widest ranges the model states for them.
+
+    Example:
+        >>> from pyoxigraph import NamedNode
+        >>> t = ModelTruss(NamedNode("https://x/t1"), "t1", 1, 0.3, 0.45, 0.04, 0.12, 6, 10,
+        ...                0.02, 0.035, 0.085)
+        >>> truss_shape([t])
+        TrussShape(radial=(0.04, 0.12), tomatoes=(6, 10), tomato_radius=(0.02, 0.035), \
+tomato_spacing=0.085, tomato_tolerance=2)
+    """
+    tomatoes = _span([t.tomatoes_min or 1 for t in trusses], [t.tomatoes_max for t in trusses])
+    spacings = [t.tomato_spacing_max for t in trusses]
+    return TrussShape(
+        radial=_span([t.radial_min for t in trusses], [t.radial_max for t in trusses]),
+        tomatoes=None if tomatoes is None else (int(tomatoes[0]), int(tomatoes[1])),
+        tomato_radius=_span([t.tomato_radius_min for t in trusses],
+                            [t.tomato_radius_max for t in trusses]),
+        tomato_spacing=None if not spacings or None in spacings else max(
+            v for v in spacings if v is not None),
+    )
 
 
 def scan_request(wm: WorldModel, plant: str, skill: SkillDescription) -> SkillRequest:
@@ -52,7 +102,7 @@ def scan_request(wm: WorldModel, plant: str, skill: SkillDescription) -> SkillRe
     low = wm.stem_point(plant, min(t.z_min for t in trusses))[2]
     high = wm.stem_point(plant, deck.z_max)[2]
     return SkillRequest(skill, plant, _stem_axis(wm, plant), low, high,
-                        tomatoes=_tomatoes(wm, plant))
+                        shape=truss_shape(trusses))
 
 
 def look_request(
@@ -63,5 +113,6 @@ def look_request(
     centre = wm.stem_point(plant, sum(looked) / 2.0)
     z_low = wm.stem_point(plant, looked[0])[2]
     z_high = wm.stem_point(plant, looked[1])[2]
+    target = [t for t in wm.trusses(plant) if t.iri == truss]
     return SkillRequest(skill, plant, _stem_axis(wm, plant), z_low, z_high, centre, hypothesis,
-                        truss, looked, _tomatoes(wm, plant))
+                        truss, looked, truss_shape(target))

@@ -44,7 +44,7 @@ HG = Namespace(
 )
 TOM = Namespace(
     "https://w3id.org/hypograph/tomato#",
-    "Plant Stem Truss Leaf LeafDeck tomatoesMin tomatoesMax",
+    "Plant Stem Truss Leaf LeafDeck tomatoesMin tomatoesMax tomatoRadiusMin tomatoRadiusMax\n    tomatoSpacingMax",
 )
 SOSA = Namespace(
     "http://www.w3.org/ns/sosa/",

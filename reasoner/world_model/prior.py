@@ -137,6 +137,9 @@ class PriorGraphs(Session):
                 radial_max=optional_float(r, "radialMax"),
                 tomatoes_min=optional_int(r, "tomatoesMin"),
                 tomatoes_max=optional_int(r, "tomatoesMax"),
+                tomato_radius_min=optional_float(r, "tomatoRadiusMin"),
+                tomato_radius_max=optional_float(r, "tomatoRadiusMax"),
+                tomato_spacing_max=optional_float(r, "tomatoSpacingMax"),
             )
             for r in self._plant_select("select_trusses", plant)
         ]

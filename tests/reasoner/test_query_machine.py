@@ -142,7 +142,7 @@ def test_skill_configuration_comes_from_the_plant_model() -> None:
         # the ROI runs from the lowest truss of the model to the top of its leaf-removal level
         assert (scan.z_low, scan.z_high) == pytest.approx((low, high))
         assert scan.stem_axis == pytest.approx((0.95, 0.10))
-        assert scan.tomatoes == tomatoes   # the five-truss model says nothing of tomatoes
+        assert scan.shape.tomatoes == tomatoes   # the five-truss model says nothing of tomatoes
     truss1 = wm.trusses("three_truss")[0]
     look = look_request(wm, "three_truss", by_capability["TargetedLook"], truss1.iri, (0.32, 0.42))
     assert look.target == pytest.approx((0.95, 0.10, 0.37)) and look.looked == (0.32, 0.42)

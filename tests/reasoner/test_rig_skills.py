@@ -1,0 +1,74 @@
+"""The rig's skill executors take what the plant model says of the trusses, not values of their
+own: a model with other tomatoes and other trusses configures other skills."""
+
+from __future__ import annotations
+
+import pytest
+
+from reasoner.rig_skills import RigSkills
+from reasoner.skill_request import look_request, scan_request
+from reasoner.world_model import WorldModel
+from skills.scan import ScanSkill
+from skills.types import MoveResult, RGBDImage, Vec3
+from tests.conftest import DATA
+
+
+class _OutOfReach:
+    """A rig whose arm reaches no viewpoint (the skill plans and reports, nothing is imaged)."""
+
+    def move_camera(self, position: Vec3, look_at: Vec3) -> MoveResult:
+        return MoveResult(False, 0.0, 0.0, "out of reach")
+
+    def capture(self) -> RGBDImage:
+        raise AssertionError("nothing is reached, so nothing is captured")
+
+    def fov(self) -> tuple[float, float]:
+        return (1.21, 0.96)
+
+
+@pytest.mark.parametrize(
+    ("model", "radius_range", "spacing", "split_above", "near_side", "near_axis", "tolerance"),
+    [
+        ("three_truss", (0.014, 0.05), 0.085, 12, 0.12, 0.19, 0.035),
+        (DATA / "cherry_truss.ttl", (0.007, 0.015 / 0.7), 0.04, 22, 0.20, 0.23, 0.015),
+    ],
+    ids=["three-truss", "cherry-tomatoes"],
+)
+def test_skills_are_configured_from_the_plant_model(
+    model: object, radius_range: tuple[float, float], spacing: float, split_above: int,
+    near_side: float, near_axis: float, tolerance: float,
+) -> None:
+    wm = WorldModel()
+    plant = wm.load_plant(model)  # type: ignore[arg-type]
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    skills = {s.capability: s for s in wm.skills()}
+    executors = RigSkills(_OutOfReach())
+    scan = scan_request(wm, plant, skills["RegionScan"])
+    perception = executors.perception(scan)
+    assert perception.detector.config.radius_range == pytest.approx(radius_range)
+    assert perception.cluster_distance == pytest.approx(spacing)
+    assert perception.split_above == split_above
+    assert executors.scan_config(scan).near_side == pytest.approx(near_side)
+    truss1 = wm.trusses(plant)[0]
+    look = executors.look_config(look_request(wm, plant, skills["TargetedLook"], truss1.iri,
+                                              (0.32, 0.42)))
+    assert (look.near_side, look.radius, look.tolerance) == pytest.approx(
+        (near_side, near_axis, tolerance))
+
+
+def test_a_scan_plans_its_viewpoints_with_the_model_s_near_side() -> None:
+    # trusses hanging farther out come nearer the camera: each viewpoint covers a narrower
+    # band, so the same region needs more of them
+    counts = {}
+    for model in ("three_truss", DATA / "cherry_truss.ttl"):
+        wm = WorldModel()
+        plant = wm.load_plant(model)
+        wm.set_plant_pose(plant, [0.95, 0.0])
+        request = scan_request(wm, plant, {s.capability: s for s in wm.skills()}["RegionScan"])
+        record = RigSkills(_OutOfReach()).scan(request)
+        assert record.events.count("unreachable_viewpoint") == len(record.viewpoints)
+        counts[str(model)] = len(record.viewpoints)
+        planned = ScanSkill(RigSkills(_OutOfReach()).perception(request)).plan(
+            RigSkills(_OutOfReach()).scan_config(request))
+        assert len(record.viewpoints) == len(planned)
+    assert counts[str(DATA / "cherry_truss.ttl")] > counts["three_truss"]
