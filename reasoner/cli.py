@@ -5,6 +5,7 @@
     hypograph load FILE… --store PATH       plant models (.ttl), or datasets (.trig, .nq)
     hypograph dump --store PATH [--format trig|nquads]
     hypograph run [--scenario FILE] [--episode I] [--seed S] [--json] …   one episode
+    hypograph report [--store P | --endpoint URL] [--task IRI] [--json]   a stored task's report
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
     hypograph experiment [--situations …] [--episodes N] [--jobs J] [--out DIR]
 
@@ -184,6 +185,15 @@ def cmd_sim(args: argparse.Namespace) -> int:
     return run.cmd_sim(args)
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    if args.store is not None and not Path(args.store).exists():
+        raise InputError(f"no store at {args.store} (report only reads: run an episode with "
+                         "--store first)")
+    from sim import report
+
+    return report.cmd_report(args)
+
+
 def cmd_experiment(args: argparse.Namespace) -> int:
     from sim import experiment
 
@@ -232,13 +242,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenario", metavar="FILE", help="scenario TOML (default: situation 2.1)")
     p.add_argument("--episode", type=int, default=0)
     p.add_argument("--seed", type=int, help="override the scenario's seed")
-    p.add_argument("--json", action="store_true", help="print the JSON report of DESIGN §7")
+    p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     _store_options(p)
     p.add_argument("--gui", action="store_true", help="show the pybullet GUI")
     p.add_argument("--save-images", metavar="DIR", help="save every camera image as PNG")
     p.add_argument("--width", type=int, default=320, help="image width (height = 3/4)")
     p.add_argument("--plant", help="plant name in the world model (default: the scenario's prior)")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("report", help="print the report of a stored task, rebuilt from the world model")
+    _store_options(p)
+    p.add_argument("--task", metavar="IRI", help="the task (default: the newest in the store)")
+    p.add_argument("--json", action="store_true", help="print the JSON report, as run --json")
+    p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("sim", help="run one skill alone on one episode of a scenario")
     p.add_argument("--scenario", metavar="FILE", required=True)

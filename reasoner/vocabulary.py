@@ -40,7 +40,8 @@ HG = Namespace(
     reobserves
     Task concerns Hypothesis HypothesisFamily inFamily Association detection object Outlier
     Prediction Refutation refutes evidence Conclusion confirms anchoredAt
-    Decision ruleFile derivedAtom query status""",
+    Decision ruleFile derivedAtom query status
+    scenario episode seed""",
 )
 TOM = Namespace(
     "https://w3id.org/hypograph/tomato#",

@@ -23,8 +23,8 @@ from pathlib import Path
 from tqdm import tqdm
 
 from reasoner.errors import HypographError, InputError
+from reasoner.report import Report
 from sim.paper import paper_rows
-from sim.report import Report
 from sim.scenario import load_scenario, shipped_scenarios
 
 OUTCOMES = ("true", "undetermined", "false", "error")

@@ -1,13 +1,18 @@
 """The ground truth of a simulated episode, as quads for the world model's ground-truth graph.
 
 Only the simulator knows where the trusses really are. It writes them into their own named graph
-(``GROUND_TRUTH_GRAPH``) with the world model's generic insert, so a stored episode can be scored
-afterwards; the reasoning never reads that graph.
+(``GROUND_TRUTH_GRAPH``) with the world model's generic insert, keyed by the task that ran the
+episode (so two episodes on one plant never mix), together with which episode of which scenario
+it was; a stored episode can then be reported and scored afterwards from the store alone. The
+reasoning never reads that graph.
 
 Example:
-    >>> quads = ground_truth_quads("p1", [("truss1", (0.87, 0.0, 0.36)), (None, (0.9, 0.2, 0.5))])
-    >>> len(quads)  # six per truss, and the model truss it realises (none for an extra one)
-    13
+    >>> from pyoxigraph import NamedNode
+    >>> task = NamedNode("https://w3id.org/hypograph/run/t1")
+    >>> quads = ground_truth_quads(task, "p1", ("2.1", 0, 21),
+    ...                            [("truss1", (0.87, 0.0, 0.36)), (None, (0.9, 0.2, 0.5))])
+    >>> len(quads)  # the episode (3), seven per truss, and the model truss it realises
+    18
     >>> [q.object.value for q in quads if q.predicate.value.endswith("#target")]
     ['https://w3id.org/hypograph/plant/p1/truss1']
 """
@@ -22,19 +27,27 @@ from reasoner.vocabulary import GROUND_TRUTH_GRAPH, HG, RDF_TYPE, ROBOT_FRAME, p
 from skills.types import Vec3
 
 
-def ground_truth_quads(plant: str, trusses: Sequence[tuple[str | None, Vec3]]) -> list[Quad]:
-    """The real truss centres of ``plant`` (robot frame) as connections from the robot frame.
+def ground_truth_quads(
+    task: NamedNode, plant: str, episode: tuple[str, int, int],
+    trusses: Sequence[tuple[str | None, Vec3]],
+) -> list[Quad]:
+    """The real truss centres of ``plant`` (robot frame) during ``task``, as connections from
+    the robot frame, and the episode the task ran.
 
     Args:
+        task: the task that ran the episode.
         plant: the plant's name in the world model.
+        episode: ``(scenario name, episode index, seed)``.
         trusses: ``(model truss name or None for an extra truss, centre)`` of every truss, as
             :meth:`sim.episode.Episode.ground_truth` gives them.
     """
     g = GROUND_TRUTH_GRAPH
-    q = []
+    scenario, index, seed = episode
+    q = [Quad(task, HG.scenario, Literal(scenario), g), Quad(task, HG.episode, Literal(index), g),
+         Quad(task, HG.seed, Literal(seed), g)]
     for i, (name, xyz) in enumerate(trusses):
-        node = NamedNode(f"{plant_base(plant)}groundTruth/{i}")
-        q += [Quad(node, RDF_TYPE, HG.GeometricConnection, g),
+        node = NamedNode(f"{task.value}/groundTruth/{i}")
+        q += [Quad(node, RDF_TYPE, HG.GeometricConnection, g), Quad(node, HG.partOfTask, task, g),
               Quad(node, HG.source, ROBOT_FRAME, g), Quad(node, HG.expressedIn, ROBOT_FRAME, g),
               Quad(node, HG.x, Literal(float(xyz[0])), g),
               Quad(node, HG.y, Literal(float(xyz[1])), g),

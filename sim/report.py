@@ -1,85 +1,93 @@
-"""The report of a simulated episode (DESIGN §7): read back from the world model, then scored.
+"""The report of a simulated episode: the task's report from the world model, then scored.
 
 :func:`build_report` gives the JSON object of ``hypograph run --json`` (plus extras: the state
-after Skill A, the ground truth); :func:`format_report` the same as a person reads it. Scoring
-against the ground truth happens here, after the task; the reasoning never sees the ground truth.
+after Skill A, the ground truth); :func:`format_report` the same as a person reads it. Both read
+the world model alone (the task's report, :mod:`reasoner.report`, and the ground truth the
+simulator stored for the task), so ``hypograph report --store PATH`` rebuilds the report of a
+stored episode exactly. Scoring against the ground truth happens here, after the task; the
+reasoning never sees the ground truth.
 """
 
 from __future__ import annotations
 
-from typing import Any
+import argparse
+import json
+from functools import cache
+from pathlib import Path
 
-from reasoner.query_machine import TaskOutcome
-from reasoner.world_model import WorldModel
-from sim.episode import Episode
+from pyoxigraph import Literal, NamedNode
+
+from reasoner.errors import QueryError
+from reasoner.report import Report, find_task, format_body, task_report
+from reasoner.store import Row
+from reasoner.vocabulary import GROUND_TRUTH_GRAPH
+from reasoner.world_model import WorldModel, open_world_model
 from sim.scoring import DetectionScore, local_name, outcome, score_detections
+from skills.types import Vec3
 
-Report = dict[str, Any]
-"""A report: the JSON object of DESIGN §7, with extra keys."""
+_QUERIES = Path(__file__).resolve().parent / "queries"
 
 
-def build_report(wm: WorldModel, result: TaskOutcome, plant: str, episode: Episode) -> Report:
-    """The report of a finished task on ``plant``, read back from the world model, and scored
-    against the ground truth of the simulated ``episode``."""
-    task = result.task
-    executions = wm.executions(task)
-    labels = {s.iri: s.label.rsplit(" ", 1)[-1] for s in wm.skills()}
-    detections = wm.detections(task)
-    positions = {d.iri.value: [round(v, 4) for v in d.position] for d in detections}
-    skills = []
-    for e in executions:
-        entry: dict[str, Any] = {"skill": labels.get(e.skill, e.skill.value),
-                                 "viewpoints": e.reached, "planned_viewpoints": e.viewpoints,
-                                 "events": list(e.events)}
-        if e.target is not None:
-            entry["truss"] = e.target.value
-        if e.hypothesis is not None:
-            entry["hypothesis"] = e.hypothesis.value
-        skills.append(entry)
-    records = {h.value: {d.value: t.value for d, t in r.associations.items()}
-               for a in result.associations for h, r in zip(a.hypotheses, a.records, strict=True)}
-    infos = wm.hypotheses(task)
-    latest = max((h.family_sequence for h in infos), default=0)
-    hypotheses: list[dict[str, Any]] = []
-    open_hypotheses: list[dict[str, str]] = []
-    for h in infos:
-        if h.family_sequence == latest or h.state == "refuted":
-            assoc = records.get(h.iri.value, {})
-            hypotheses.append({"id": h.iri.value, "state": h.state, "associations": dict(assoc)})
-            if h.state == "open" and assoc:
-                open_hypotheses.append(dict(assoc))
-    conclusion: dict[str, Any] | None = None
-    concluded = wm.conclusion(task) if result.status == "done" else None
-    if concluded is not None:
-        hypothesis, anchors = concluded
-        conclusion = {"hypothesis": hypothesis.value,
-                      "trusses": {t.value: positions[d.value] for t, d in sorted(
-                          anchors.items(), key=lambda kv: kv[0].value)}}
-    report: Report = {
-        "scenario": episode.scenario, "episode": episode.index,
-        "seed": episode.seed, "plant": plant, "task": task.value,
-        "status": result.status,
-        "viewpoints": sum(e.reached for e in executions),
-        "skills": skills,
-        "detections": [{"id": d.iri.value, "position": positions[d.iri.value],
-                        "tomatoes": d.tomatoes} for d in detections],
-        "hypotheses": hypotheses,
-        "conclusion": conclusion,
-    }
-    truth = episode.ground_truth()
-    score = score_detections([d.position for d in detections], truth)
-    concluded_assoc = records.get(str(conclusion["hypothesis"]), {}) if conclusion else None
+@cache
+def _query(name: str) -> str:
+    return (_QUERIES / f"{name}.rq").read_text(encoding="utf-8")
+
+
+def _text(row: Row, key: str) -> str:
+    value = row[key]
+    if not isinstance(value, Literal | NamedNode):
+        raise QueryError(f"select_ground_truth.rq: ?{key} is not an IRI or a literal")
+    return value.value
+
+
+def stored_truth(wm: WorldModel, task: NamedNode
+                 ) -> tuple[tuple[str, int, int], list[tuple[str | None, Vec3]]] | None:
+    """The episode ``task`` ran (scenario, index, seed) and its ground truth (model truss name or
+    None, centre in the robot frame), as the simulator stored them; None for a task that did
+    not run in the simulator."""
+    _, rows = wm.run_query(_query("select_ground_truth"), {"task": task},
+                           default_graph=[GROUND_TRUTH_GRAPH])
+    if not rows:
+        return None
+    first = rows[0]
+    episode = (_text(first, "scenario"), int(_text(first, "episode")), int(_text(first, "seed")))
+    truth: list[tuple[str | None, Vec3]] = []
+    for r in rows:
+        if "truth" not in r:
+            continue
+        truss = local_name(_text(r, "truss")) if "truss" in r else None
+        truth.append((truss, (float(_text(r, "x")), float(_text(r, "y")), float(_text(r, "z")))))
+    return episode, truth
+
+
+def build_report(wm: WorldModel, task: NamedNode) -> Report:
+    """The report of a finished task, from the world model, and scored against the ground
+    truth the simulator stored for it (no scenario, episode or evaluation if there is none)."""
+    report = task_report(wm, task)
+    stored = stored_truth(wm, task)
+    if stored is None:
+        return report
+    (scenario, index, seed), truth = stored
+    report = {"scenario": scenario, "episode": index, "seed": seed, **report}
+    positions = {d["id"]: tuple(d["position"]) for d in report["detections"]}
+    associations = {h["id"]: h["associations"] for h in report["hypotheses"]}
+    open_hypotheses = [a for h in report["hypotheses"]
+                       if h["state"] == "open" and (a := h["associations"])]
+    conclusion = report["conclusion"]
+    concluded = associations.get(conclusion["hypothesis"], {}) if conclusion else None
+    score = score_detections(list(positions.values()), truth)
     report["evaluation"] = {
         "precision": round(score.precision, 4), "recall": round(score.recall, 4),
-        "outcome": outcome(result.status, concluded_assoc, open_hypotheses, positions, truth,
+        "outcome": outcome(report["status"], concluded, open_hypotheses, positions, truth,
                            name_of=local_name),
         **_counts(score),
     }
-    # the state after Skill A, from the same episode (issue: Table I's Skill A rows)
-    first = executions[0].iri if executions else None
-    scan_detections = [d.position for d in detections if d.execution == first]
-    after_a = score_detections(scan_detections, truth)
-    report["after_skill_a"] = {"viewpoints": executions[0].reached if executions else 0,
+    # the state after Skill A, from the same episode (Table I's Skill A rows)
+    skills = report["skills"]
+    first = skills[0]["execution"] if skills else None
+    after_a = score_detections([tuple(d["position"]) for d in report["detections"]
+                                if d["execution"] == first], truth)
+    report["after_skill_a"] = {"viewpoints": skills[0]["viewpoints"] if skills else 0,
                                "precision": round(after_a.precision, 4),
                                "recall": round(after_a.recall, 4), **_counts(after_a)}
     report["ground_truth"] = [{"truss": name, "position": [round(v, 4) for v in xyz]}
@@ -87,46 +95,27 @@ def build_report(wm: WorldModel, result: TaskOutcome, plant: str, episode: Episo
     return report
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    """``hypograph report``: the report of a stored task, rebuilt from the world model."""
+    with open_world_model(store=args.store, endpoint=args.endpoint) as wm:
+        report = build_report(wm, find_task(wm, args.task))
+    print(json.dumps(report, indent=2) if args.json else format_report(report))
+    return 0
+
+
 def _counts(score: DetectionScore) -> dict[str, int]:
     return {"correct_detections": score.correct_detections, "detections": score.detections,
             "detected_trusses": score.detected_trusses, "trusses": score.trusses}
 
 
-def _short(iri: str) -> str:
-    parts = iri.split("/")
-    if "run" in parts:
-        return "/".join(parts[parts.index("run") + 2:])
-    return local_name(iri)
-
-
 def format_report(report: Report) -> str:
     """The report as a person reads it."""
-    lines = [f"scenario {report['scenario']}, episode {report['episode']} (seed {report['seed']}),"
-             f" plant {report['plant']}", ""]
-    lines.append(f"skills ({report['viewpoints']} viewpoints):")
-    for i, s in enumerate(report["skills"], 1):
-        target = ""
-        if "truss" in s:
-            target = f" looking for {local_name(s['truss'])} under {_short(s['hypothesis'])}"
-        lines.append(f"  {i}. Skill {s['skill']}{target}: {s['viewpoints']}/{s['planned_viewpoints']}"
-                     f" viewpoints, events: {', '.join(s['events']) or '-'}")
-    lines += ["", "detections (robot frame, m):"]
-    for d in report["detections"]:
-        x, y, z = d["position"]
-        lines.append(f"  {_short(d['id']):14s} x {x:6.3f}  y {y:6.3f}  z {z:6.3f}")
-    if not report["detections"]:
-        lines.append("  none")
-    lines += ["", "hypotheses:"]
-    for h in report["hypotheses"]:
-        assoc = ", ".join(f"{_short(d)}→{local_name(t)}" for d, t in h["associations"].items())
-        lines.append(f"  {_short(h['id']):22s} {h['state']:10s} {assoc or '(nothing associated)'}")
-    lines.append("")
-    if report["conclusion"]:
-        trusses = ", ".join(f"{local_name(t)} at z {p[2]:.3f}"
-                            for t, p in report["conclusion"]["trusses"].items())
-        lines.append(f"conclusion: {_short(report['conclusion']['hypothesis'])}: {trusses}")
+    if "scenario" in report:
+        heading = (f"scenario {report['scenario']}, episode {report['episode']} "
+                   f"(seed {report['seed']}), plant {report['plant']}")
     else:
-        lines.append(f"conclusion: none (status {report['status']})")
+        heading = f"task {report['task']}, plant {report['plant']}"
+    lines = [heading, "", *format_body(report)]
     ev = report.get("evaluation")
     if ev:
         a = report["after_skill_a"]

@@ -20,13 +20,14 @@ from typing import Any
 
 from reasoner.errors import InputError
 from reasoner.query_machine import QueryMachine
+from reasoner.report import Report
 from reasoner.rig_skills import RigSkills
 from reasoner.skill_request import look_request, scan_request
 from reasoner.world_model import WorldModel, open_world_model
 from sim.camera import CameraModel
 from sim.episode import Episode
 from sim.ground_truth import ground_truth_quads
-from sim.report import Report, build_report, format_report
+from sim.report import build_report, format_report
 from sim.rig import Rig, RigConfig
 from sim.scenario import check_against_model, find_scenario, load_scenario
 from sim.scenario_spec import Scenario
@@ -58,7 +59,6 @@ def setup_episode(
     check_against_model(scenario, [t.name for t in wm.trusses(name)])
     # the plant's pose enters as the robot's localisation would give it; the trusses never do
     wm.set_plant_pose(name, [*sampled.stem_position, 0.0])
-    wm.insert(ground_truth_quads(name, sampled.ground_truth()))
     return EpisodeSetup(wm, name, scenario, sampled)
 
 
@@ -68,7 +68,7 @@ def run_episode(
     gui: bool = False, width: int = 320, save_images: str | None = None,
     on_step: Callable[[str], None] | None = None, split_merged: bool = True,
 ) -> Report:
-    """Run one episode and return its report (the JSON object of DESIGN §7, plus extras).
+    """Run one episode and return its report (the JSON object of ``run --json``, plus extras).
 
     ``split_merged=False`` runs the perception as configured at design time (the paper's),
     without splitting clusters that hold more tomatoes than the model's trusses carry.
@@ -80,9 +80,13 @@ def run_episode(
     with setup.wm as wm, Rig(setup.episode, RigConfig(camera=camera, gui=gui)) as rig:
         skills = RigSkills(rig, keep_images=save_images is not None, split_merged=split_merged)
         task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}")
+        # the ground truth, in its own graph, so the stored episode can be scored afterwards
+        sampled = setup.episode
+        wm.insert(ground_truth_quads(task, setup.plant, (sampled.scenario, sampled.index,
+                                                         sampled.seed), sampled.ground_truth()))
         machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step)
         result = machine.run(task)
-        report = build_report(wm, result, setup.plant, setup.episode)
+        report = build_report(wm, task)
         report["seconds"] = {
             "total": round(time.perf_counter() - start, 3),
             "skills": round(skills.seconds, 3),

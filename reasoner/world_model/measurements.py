@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pyoxigraph import Literal, NamedNode, Quad
 
 from reasoner.errors import MeasurementError
-from reasoner.records import Detection, ExecutionInfo, ExecutionRecord, LookedRegion
+from reasoner.records import Detection, ExecutionInfo, ExecutionRecord, LookedRegion, TaskInfo
 from reasoner.store import Row
 from reasoner.vocabulary import (
     CAMERA,
@@ -40,6 +40,7 @@ from reasoner.world_model.terms import (
     optional_float,
     optional_node,
     real,
+    text,
 )
 
 
@@ -172,6 +173,16 @@ class Measurements(PriorGraphs):
         task = NamedNode(f"{RUN_BASE}{uuid.uuid4().hex[:16]}")
         self._write(task_quads(task, plant, description, now()))
         return task
+
+    def tasks(self, task: NamedNode | None = None) -> list[TaskInfo]:
+        """The tasks in the world model, oldest first (or just ``task``), and how each stands."""
+        rows = self.select("select_tasks", None if task is None else {"task": task},
+                           default_graph=[HYPOTHESIS_INDEX_GRAPH])
+        names = {plant_iri(name).value: name for name in self.plants()}
+        return [TaskInfo(node(r, "task"), names.get(node(r, "plant").value, node(r, "plant").value),
+                         text(r, "label") if "label" in r else "", text(r, "started"),
+                         text(r, "status") if "status" in r else "running")
+                for r in rows]
 
     def write_execution(
         self, task: NamedNode, record: ExecutionRecord

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import jsonschema
@@ -141,3 +142,25 @@ def test_a_failing_skill_is_one_line_on_the_command_line(
     assert capsys.readouterr().err == (
         "hypograph: error: the rig failed to capture an image: camera unplugged\n")
     assert SkillError is reasoner.errors.SkillError
+
+
+def test_the_report_of_a_stored_episode_is_rebuilt_from_the_world_model_alone(
+    tmp_path: Any, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # two episodes on one plant of one store: 2.3 episode 14 refutes a hypothesis on the way,
+    # and each task keeps its own ground truth
+    store = str(tmp_path / "wm")
+    runs = []
+    for scenario, episode in (("situation_2_3", "14"), ("situation_2_1", "0")):
+        assert main(["run", "--scenario", scenario, "--episode", episode, "--store", store,
+                     "--width", str(WIDTH), "--json"]) == 0
+        report = json.loads(capsys.readouterr().out)
+        del report["seconds"]
+        runs.append(report)
+    assert [h["state"] for h in runs[0]["hypotheses"]] == ["refuted", "confirmed"]
+    assert all(h["associations"] for h in runs[0]["hypotheses"])
+    for report in runs:
+        assert main(["report", "--store", store, "--task", report["task"], "--json"]) == 0
+        assert json.loads(capsys.readouterr().out) == report
+    assert main(["report", "--store", store]) == 0   # the newest task, as a person reads it
+    assert capsys.readouterr().out.startswith("scenario 2.1, episode 0 (seed 210)")
