@@ -1,6 +1,6 @@
 """Benchmark: semantic association end to end, from world-model facts to written hypotheses.
 
-What it measures (DESIGN §10):
+What it measures (the performance targets):
 
 * For (trusses, detections) = (3,2), (3,4), (4,6), (6,8), (10,12), (20,24) one world model holds
   one plant posed at (0.95, 0) in the robot frame, one task and one scan execution with the
@@ -88,7 +88,7 @@ SHIPPED = {3: "three_truss", 4: "four_truss"}
 """Plant models shipped in ontology/plants/, by number of trusses."""
 
 TARGETS_MS = {(4, 6): 5.0, (20, 24): 50.0}
-"""DESIGN §10: median association time with writing the hypotheses."""
+"""Target: median association time with writing the hypotheses."""
 
 
 @dataclass(frozen=True)
@@ -511,7 +511,7 @@ def table(rows: Sequence[Row]) -> str:
 
 
 def verdicts(rows: Sequence[Row]) -> list[tuple[str, bool | None]]:
-    """One line per target of DESIGN §10, with PASS (True), FAIL (False) or SKIP (None)."""
+    """One line per performance target, with PASS (True), FAIL (False) or SKIP (None)."""
     by_case = {(r.case.trusses, r.case.detections): r for r in rows}
     out: list[tuple[str, bool | None]] = []
     for (t, d), limit in TARGETS_MS.items():
@@ -541,7 +541,7 @@ def parse_case(text: str) -> Case:
 
 def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(
-        description="Benchmark association (facts, solve, writing) against DESIGN §10.")
+        description="Benchmark association (facts, solve, writing) against the performance targets.")
     parser.add_argument("--quick", action="store_true", help="fewer repeats (a few seconds)")
     parser.add_argument("--repeat", type=int, help="timed calls per case (default 200, quick 20)")
     parser.add_argument("--rounds", type=int, default=1,

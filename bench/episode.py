@@ -9,7 +9,7 @@ the plant model, building the pybullet scene) and the report.
     python bench/episode.py [--episodes 3] [--width 320]     # the table for the README
     python bench/episode.py --quick                          # CI smoke: 1 episode, 2 situations
 
-Target (DESIGN §10): one episode ≤ 5 s wall on 2 cores, reasoning a small share of it.
+Target: one episode ≤ 5 s wall on 2 cores, reasoning a small share of it.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Benchmark: the world-model queries of one query-machine decision, pyoxigraph vs rdflib.
 
-What it measures (DESIGN §10):
+What it measures (the performance targets):
 
 * For N plants in ONE store (default N = 1, 100, 1,000, 10,000), every plant gets its prior
   graph (the ``three_truss`` model, validated once and re-based per plant), a pose, and one task
@@ -703,7 +703,7 @@ def tables(results: list[dict[str, Any]], rdflib_max: int) -> str:
 
 
 def verdicts(results: list[dict[str, Any]]) -> list[tuple[bool | None, str]]:
-    """The DESIGN §10 targets as (passed, message); passed is None when not measured.
+    """The performance targets as (passed, message); passed is None when not measured.
 
     The 1-plant median is that of the size-1 run (else the 1-plant store interleaved with the
     smallest size). The 10,000-plant ratio is given interleaved (robust to background load) and,

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from pyoxigraph import NamedNode
 
-XYZ = tuple[float, float, float]
+from skills.types import Vec3
 
 
 @dataclass(frozen=True)
@@ -60,8 +60,8 @@ class SkillDescription:
 class ViewpointRecord:
     """A camera viewpoint a skill asked for (robot frame), and whether the arm reached it."""
 
-    position: XYZ
-    look_at: XYZ
+    position: Vec3
+    look_at: Vec3
     reached: bool
     reason: str = ""
 
@@ -70,7 +70,7 @@ class ViewpointRecord:
 class DetectionRecord:
     """A truss detection to be written: centroid in the robot frame, spread, tomato count."""
 
-    position: XYZ
+    position: Vec3
     spread: float
     tomatoes: int
     reobserves: NamedNode | None = None
@@ -108,7 +108,7 @@ class Detection:
     iri: NamedNode
     execution: NamedNode
     sequence: int
-    position: XYZ
+    position: Vec3
     spread: float
     tomatoes: int
 

@@ -8,8 +8,9 @@ from dataclasses import dataclass
 
 from pyoxigraph import NamedNode
 
-from reasoner.records import XYZ, ModelTruss, SkillDescription
+from reasoner.records import ModelTruss, SkillDescription
 from reasoner.world_model import WorldModel
+from skills.types import Vec3
 
 TOMATO_TOLERANCE = 2
 """Tomatoes a cluster may count beyond the most a truss carries before it is taken for two
@@ -53,7 +54,7 @@ class SkillRequest:
     stem_axis: tuple[float, float]
     z_low: float
     z_high: float
-    target: XYZ | None = None
+    target: Vec3 | None = None
     hypothesis: NamedNode | None = None
     truss: NamedNode | None = None
     looked: tuple[float, float] | None = None

@@ -1,4 +1,4 @@
-"""Calibration of the simulator against the paper's Skill A results (DESIGN §8).
+"""Calibration of the simulator against the paper's Skill A results.
 
 Runs Skill A alone on every episode of the shipped situations, scores all its truss detections
 against the ground truth with :mod:`sim.scoring`, and prints precision and recall per situation

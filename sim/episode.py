@@ -18,7 +18,7 @@ import numpy.typing as npt
 from skills.types import Vec3
 
 TRUSS_OFFSET = 0.08
-"""Distance (m) of a truss centre from the stem axis (DESIGN §6)."""
+"""Distance (m) of a truss centre from the stem axis."""
 
 
 @dataclass(frozen=True)

@@ -20,9 +20,9 @@ from pyoxigraph import Literal, NamedNode
 from reasoner.errors import QueryError
 from reasoner.report import Report, find_task, format_body, task_report
 from reasoner.store import Row
-from reasoner.vocabulary import GROUND_TRUTH_GRAPH
+from reasoner.vocabulary import GROUND_TRUTH_GRAPH, local_name
 from reasoner.world_model import WorldModel, open_world_model
-from sim.scoring import DetectionScore, local_name, outcome, score_detections
+from sim.scoring import DetectionScore, outcome, score_detections
 from skills.types import Vec3
 
 _QUERIES = Path(__file__).resolve().parent / "queries"

@@ -1,13 +1,13 @@
 """Scenario files: the ground truth of the mock-up plant, per situation of the paper.
 
-A scenario is a TOML file in the format of DESIGN §6. Every number may be a fixed value or a
+A scenario is a TOML file in the scenario format below. Every number may be a fixed value or a
 ``[low, high]`` range, sampled uniformly per episode from ``numpy.random.default_rng(seed + i)``;
 a vector (``position``, ``size``...) is a list whose elements are values or ranges. Positions are
 metres in the robot base frame; heights are metres above the stem base (z = 0). This module finds
 and loads the files; :mod:`sim.scenario_parser` validates them into the value types of
 :mod:`sim.scenario_spec`, which sample the episodes of :mod:`sim.episode`.
 
-Keys beyond the minimal form of DESIGN §6 (all optional):
+Keys beyond the minimal form (all optional):
 
 ``[plant]``
     ``stem_radius`` — radius of the stem pole (m, default 0.012).

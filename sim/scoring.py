@@ -1,4 +1,4 @@
-"""Scoring an episode against its ground truth, as in the paper's section V.C (DESIGN §8).
+"""Scoring an episode against its ground truth, as in the paper's section V.C.
 
 Pure functions on plain data: positions are ``(x, y, z)`` sequences in metres (robot base frame),
 ground truth is the list from :meth:`sim.episode.Episode.ground_truth` (model truss name or None
@@ -154,8 +154,3 @@ def outcome(
     if status == "undetermined" and any(correct(h) for h in open_hypotheses):
         return "undetermined"
     return "false"
-
-
-def local_name(iri: str) -> str:
-    """The last path or fragment segment of an IRI (``.../plant/p1/truss2`` -> ``truss2``)."""
-    return iri.rstrip("/#").replace("#", "/").rsplit("/", 1)[-1]

@@ -18,7 +18,6 @@ from pyoxigraph import Literal, NamedNode, Quad
 
 from reasoner.errors import MeasurementError
 from reasoner.geometry import FrameGraph, Position, connection_from_row, yaw_quaternion
-from reasoner.records import XYZ
 from reasoner.store import Backend
 from reasoner.vocabulary import (
     HG,
@@ -30,6 +29,7 @@ from reasoner.vocabulary import (
     prior_graph,
 )
 from reasoner.world_model.prior import PriorGraphs
+from skills.types import Vec3
 
 
 def pose_values(position: Sequence[float], yaw: float) -> list[float]:
@@ -103,11 +103,11 @@ class Frames(PriorGraphs):
         """Where ``obj`` of ``plant`` is predicted to be in ``frame``, from the prior chain."""
         return self.frame_graph(plant, obj).position(obj.value, frame.value)
 
-    def to_plant_frame(self, plant: str, point: Sequence[float]) -> XYZ:
+    def to_plant_frame(self, plant: str, point: Sequence[float]) -> Vec3:
         """A robot-frame point expressed in the plant frame (origin at the stem base)."""
         return self.to_plant_frame_many(plant, [point])[0]
 
-    def to_plant_frame_many(self, plant: str, points: Sequence[Sequence[float]]) -> list[XYZ]:
+    def to_plant_frame_many(self, plant: str, points: Sequence[Sequence[float]]) -> list[Vec3]:
         """Robot-frame points expressed in the plant frame, with one chain query for all."""
         frame = self._frame(plant)
         graph = self.frame_graph(plant, frame)
@@ -117,13 +117,13 @@ class Frames(PriorGraphs):
             out.append((float(p[0]), float(p[1]), float(p[2])))
         return out
 
-    def to_robot_frame(self, plant: str, point: Sequence[float]) -> XYZ:
+    def to_robot_frame(self, plant: str, point: Sequence[float]) -> Vec3:
         """A plant-frame point expressed in the robot base frame."""
         frame = self._frame(plant)
         p = self.frame_graph(plant, frame).transform(point, frame.value, ROBOT_FRAME.value)
         return float(p[0]), float(p[1]), float(p[2])
 
-    def stem_point(self, plant: str, height: float) -> XYZ:
+    def stem_point(self, plant: str, height: float) -> Vec3:
         """The robot-frame point on the stem axis ``height`` above the stem base."""
         stem, frame = self.stem(plant), self._frame(plant)
         graph = self.frame_graph(plant, stem)

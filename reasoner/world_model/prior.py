@@ -1,6 +1,6 @@
 """Prior knowledge: the ontology, the skill descriptions, and one plant model per plant.
 
-Named graphs (DESIGN §2):
+Named graphs:
 
 * the ontology graph (``ONTOLOGY_GRAPH``): ``ontology/core.ttl`` and ``ontology/tomato.ttl``;
 * the skills graph (``SKILLS_GRAPH``): the skill descriptions of ``ontology/skills.ttl``;

@@ -1,4 +1,4 @@
-"""Bad input gets a clear error naming what is wrong, and leaves the store unchanged (DESIGN §9)."""
+"""Bad input gets a clear error naming what is wrong, and leaves the store unchanged."""
 
 from __future__ import annotations
 

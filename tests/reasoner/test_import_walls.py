@@ -1,4 +1,4 @@
-"""The import walls of DESIGN §1: the reasoning runs without the simulator, the skills without both.
+"""The import walls: the reasoning runs without the simulator, the skills without both.
 
 Each check runs in a fresh interpreter with the forbidden packages blocked (a ``None`` entry in
 ``sys.modules`` makes their import fail), and walks the package, so a new module is covered

@@ -22,7 +22,7 @@ from tests.conftest import DATA
 
 WIDTH = 160
 POSITION = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
-REPORT_SCHEMA: dict[str, Any] = {   # DESIGN §7; extra keys are allowed
+REPORT_SCHEMA: dict[str, Any] = {   # the report of run --json; extra keys are allowed
     "type": "object",
     "required": ["scenario", "episode", "seed", "status", "viewpoints", "skills", "detections",
                  "hypotheses", "conclusion", "evaluation"],

@@ -7,10 +7,10 @@ import doctest
 import pytest
 
 import sim.scoring
+from reasoner.vocabulary import local_name
 from sim.scoring import (
     hypothesis_complete,
     hypothesis_correct,
-    local_name,
     outcome,
     score_detections,
 )
