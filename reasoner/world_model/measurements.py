@@ -216,6 +216,12 @@ class Measurements(PriorGraphs):
             return []
         return self.select(query, {"task": task}, named_graphs=graphs)
 
+    def detected(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
+                 ) -> list[NamedNode]:
+        """The IRIs of the truss detections of ``task`` (re-observations left out), unordered:
+        a lighter :meth:`detections` for the decisions."""
+        return [node(r, "detection") for r in self._task_select("select_detected", task, graphs)]
+
     def detections(self, task: NamedNode, *, reobservations: bool = False,
                    graphs: Sequence[NamedNode] | None = None) -> list[Detection]:
         """The truss detections of ``task``, in the order they were made.
