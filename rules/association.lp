@@ -27,8 +27,8 @@
 % Output
 %   assign(D, T)              detection D is model truss T.
 %   outlier(D)                detection D is no model truss (another plant, a false positive).
-%   missing(T)                no detection is model truss T (shown for people running the file;
-%                             the world model stores the matching, missing trusses are derived).
+%   (missing trusses are not shown: matching.lp derives them wherever they are needed, as
+%   missing(matching, T) here and missing(H, T) for the stored hypotheses.)
 %
 % Semantics
 %   - D is a candidate for T if Z is in abs_range(T) +- Tol and, if T has one, R is in
@@ -109,12 +109,10 @@ outlier(D) :- detection(D, _, _), not matched(D).
 
 hypothesis(matching, matching).
 assoc(matching, D, T) :- assign(D, T).
-missing(T) :- missing(matching, T).
 
-:- missing(T), window(T, _, _), inside((matching, T), E), empty(E, _, _).
+:- missing(matching, T), window(T, _, _), inside((matching, T), E), empty(E, _, _).
 
 #minimize { 1, D : outlier(D) }.
 
 #show assign/2.
 #show outlier/1.
-#show missing/1.

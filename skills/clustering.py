@@ -44,14 +44,15 @@ def split_merged(
 
 
 def cluster_trusses(
-    tomatoes: list[Vec3], *, distance: float = 0.08, min_tomatoes: int = 2,
+    tomatoes: list[Vec3], *, distance: float, min_tomatoes: int = 2,
     method: str = "single", split_above: int | None = None, typical: float | None = None,
 ) -> list[TrussDetection]:
     """Truss detections from tomato centres (robot frame), lowest truss first.
 
     Args:
         tomatoes: tomato centres.
-        distance: linkage distance threshold (m).
+        distance: linkage distance threshold (m): tomatoes closer than this are one truss (the
+            plant model's largest spacing of neighbouring tomatoes).
         min_tomatoes: smallest cluster that counts as a truss.
         method: scipy linkage method ("single", "average", ...).
         split_above: a cluster with more tomatoes than this is split (None: never).

@@ -32,7 +32,7 @@ class LookAroundConfig:
         tolerance: a truss detection within ``[z_low - tolerance, z_high + tolerance]`` and
             ``radius`` of the stem axis counts as "found".
         radius: horizontal distance (m) from the stem axis within which a detection is near it.
-        fov: (horizontal, vertical) field of view (rad) of the camera.
+        fov: (horizontal, vertical) field of view (rad) of the camera: the rig's own.
         near_side: the reported ``covered_z`` is the band seen this much (m) in front of the
             target, which is narrower than at the target: conservative negative evidence.
     """
@@ -41,12 +41,12 @@ class LookAroundConfig:
     target: Vec3
     z_low: float
     z_high: float
+    fov: tuple[float, float]
     standoff: float = 0.40
     azimuths: tuple[float, ...] = (math.radians(-50.0), math.radians(50.0))
     elevations: tuple[float, ...] = (0.0, 0.1, 0.2, -0.1)
     tolerance: float = 0.05
     radius: float = 0.2
-    fov: tuple[float, float] = (math.radians(69.4), math.radians(55.0))
     near_side: float = 0.10
 
 

@@ -25,7 +25,7 @@ class ScanConfig:
         z_low: lowest robot-frame height to cover (the lowest predicted truss centre).
         z_high: highest robot-frame height to cover (the highest predicted leaf-removal level).
         standoff: horizontal camera distance from the stem axis (m).
-        fov: (horizontal, vertical) field of view (rad) of the camera.
+        fov: (horizontal, vertical) field of view (rad) of the camera: the rig's own.
         overlap: fraction of the vertical field shared by consecutive viewpoints.
         margin: extra height (m) covered below ``z_low`` and above ``z_high``, for the tomatoes
             of a truss whose centre lies at the edge.
@@ -36,8 +36,8 @@ class ScanConfig:
     stem_axis: tuple[float, float]
     z_low: float
     z_high: float
+    fov: tuple[float, float]
     standoff: float = 0.40
-    fov: tuple[float, float] = (math.radians(69.4), math.radians(55.0))
     overlap: float = 0.2
     margin: float = 0.04
     near_side: float = 0.10

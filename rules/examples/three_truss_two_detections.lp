@@ -4,8 +4,8 @@
 %   clingo rules/association.lp rules/examples/three_truss_two_detections.lp --opt-mode=optN 0
 %
 % prints, after "Optimization: 1" is proven, the two optimal matchings
-%   assign(d1,truss1) assign(d2,truss2) missing(truss3) outlier(d3)
-%   assign(d1,truss2) assign(d2,truss3) missing(truss1) outlier(d3)
+%   assign(d1,truss1) assign(d2,truss2) outlier(d3)    (truss3 missing)
+%   assign(d1,truss2) assign(d2,truss3) outlier(d3)    (truss1 missing)
 % (d3 hangs 220 mm from the stem axis: a truss of the neighbouring plant).
 #include "three_truss_plant.lp".
 detection(d1, 465, 80).

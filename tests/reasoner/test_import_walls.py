@@ -74,7 +74,7 @@ def test_every_skills_module_imports_with_the_reasoner_and_the_simulator_blocked
         from skills.scan import ScanConfig, ScanSkill
 
         skill = ScanSkill(TrussPerception())
-        skill.configure(ScanConfig(stem_axis=(0.95, 0.0), z_low=0.3, z_high=1.1))
+        skill.configure(ScanConfig(stem_axis=(0.95, 0.0), z_low=0.3, z_high=1.1, fov=(1.21, 0.96)))
         assert skill.planned()
         print(len(modules), "modules")
     """)

@@ -153,16 +153,6 @@ def test_optimal_matchings(plant: str | None, facts: str, expected: set[frozense
     assert answers(result, "assign", "outlier") == expected
 
 
-def test_missing_trusses_are_those_without_a_detection() -> None:
-    result = run(
-        "association",
-        "three_truss",
-        "detection(d1, 600, 80). detection(d2, 830, 80).",
-        optimal_only=True,
-    )
-    assert answers(result, "missing") == {answer("missing(truss1)")}
-
-
 def test_shows_only_its_outputs() -> None:
     result = run(
         "association",
@@ -170,7 +160,7 @@ def test_shows_only_its_outputs() -> None:
         "detection(d1, 465, 80). detection(d2, 665, 80).",
         optimal_only=True,
     )
-    assert {atom.name for model in result.models for atom in model} == {"assign", "missing"}
+    assert {atom.name for model in result.models for atom in model} == {"assign"}
 
 
 EMPTY_REGIONS = [(260, 400), (250, 420), (270, 420), (900, 1100), (920, 1060), (930, 1100)]

@@ -21,8 +21,8 @@ CASES = [
         "three_truss_two_detections",
         True,
         {
-            answer("assign(d1,truss1) assign(d2,truss2) missing(truss3) outlier(d3)"),
-            answer("assign(d1,truss2) assign(d2,truss3) missing(truss1) outlier(d3)"),
+            answer("assign(d1,truss1) assign(d2,truss2) outlier(d3)"),
+            answer("assign(d1,truss2) assign(d2,truss3) outlier(d3)"),
         },
         id="association-two-hypotheses",
     ),

@@ -60,9 +60,9 @@ def test_a_chain_of_close_tomatoes_merges_two_trusses():
 
 
 def test_a_lone_tomato_is_not_a_truss():
-    assert cluster_trusses([(0.9, 0.0, 0.5)], min_tomatoes=2) == []
-    assert cluster_trusses([], min_tomatoes=2) == []
-    assert len(cluster_trusses([(0.9, 0.0, 0.5)], min_tomatoes=1)) == 1
+    assert cluster_trusses([(0.9, 0.0, 0.5)], distance=0.08, min_tomatoes=2) == []
+    assert cluster_trusses([], distance=0.08, min_tomatoes=2) == []
+    assert len(cluster_trusses([(0.9, 0.0, 0.5)], distance=0.08, min_tomatoes=1)) == 1
 
 
 def _truss_at(z: float, n: int, y: float = 0.0) -> list[tuple[float, float, float]]:
@@ -83,4 +83,4 @@ def test_a_cluster_beyond_the_tomatoes_a_truss_carries_is_split_into_two_trusses
 
 def test_a_truss_within_the_tomato_slack_is_not_split() -> None:
     tomatoes = _truss_at(0.40, 11)
-    assert [d.n_tomatoes for d in cluster_trusses(tomatoes, split_above=12, typical=8)] == [11]
+    assert [d.n_tomatoes for d in cluster_trusses(tomatoes, distance=0.08, split_above=12, typical=8)] == [11]

@@ -12,11 +12,12 @@ from skills.perception import TrussPerception
 from skills.types import Event
 
 STEM = (0.95, 0.0)
+FOV = (math.radians(69.4), math.radians(55.0))   # the L515-like camera of the simulated rig
 TARGET = (0.87, 0.0, 0.40)
 
 
 def config(**changes) -> LookAroundConfig:
-    values = dict(stem_axis=STEM, target=TARGET, z_low=0.34, z_high=0.46)
+    values = dict(stem_axis=STEM, target=TARGET, z_low=0.34, z_high=0.46, fov=FOV)
     values.update(changes)
     return LookAroundConfig(**values)
 

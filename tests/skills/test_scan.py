@@ -14,6 +14,7 @@ from skills.scan import ScanConfig, ScanSkill
 from skills.types import Event, RGBDImage
 
 STEM = (0.95, 0.0)
+FOV = (math.radians(69.4), math.radians(55.0))   # the L515-like camera of the simulated rig
 
 
 def planned_positions(config: ScanConfig):
@@ -28,7 +29,7 @@ def test_the_fake_rig_satisfies_the_rig_protocol(fake_rig):
 
 def test_the_scan_covers_the_region_with_few_horizontal_viewpoints_on_the_robot_side():
     # ROI of the three-truss model: lowest truss 0.30 m to the highest leaf-removal level 1.10.
-    config = ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10)
+    config = ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, fov=FOV)
     views = planned_positions(config)
     assert 3 <= len(views) <= 5
     half = config.fov[1] / 2
@@ -45,8 +46,8 @@ def test_the_scan_covers_the_region_with_few_horizontal_viewpoints_on_the_robot_
 
 
 def test_a_taller_region_needs_more_viewpoints():
-    short = planned_positions(ScanConfig(stem_axis=STEM, z_low=0.3, z_high=0.5))
-    tall = planned_positions(ScanConfig(stem_axis=STEM, z_low=0.3, z_high=1.4))
+    short = planned_positions(ScanConfig(stem_axis=STEM, z_low=0.3, z_high=0.5, fov=FOV))
+    tall = planned_positions(ScanConfig(stem_axis=STEM, z_low=0.3, z_high=1.4, fov=FOV))
     assert len(short) == 1
     assert len(tall) > len(short)
 
@@ -54,9 +55,9 @@ def test_a_taller_region_needs_more_viewpoints():
 @pytest.mark.parametrize(
     "config",
     [
-        ScanConfig(stem_axis=STEM, z_low=1.0, z_high=0.5),
-        ScanConfig(stem_axis=STEM, z_low=float("nan"), z_high=1.0),
-        ScanConfig(stem_axis=(0.2, 0.0), z_low=0.3, z_high=1.0),
+        ScanConfig(stem_axis=STEM, z_low=1.0, z_high=0.5, fov=FOV),
+        ScanConfig(stem_axis=STEM, z_low=float("nan"), z_high=1.0, fov=FOV),
+        ScanConfig(stem_axis=(0.2, 0.0), z_low=0.3, z_high=1.0, fov=FOV),
     ],
     ids=["z_high below z_low", "nan height", "stem inside standoff"],
 )
@@ -89,7 +90,7 @@ def test_an_unreachable_viewpoint_is_skipped_and_reported(make_rig):
     # The arm cannot reach above 0.9 m: the top viewpoint is skipped, the scan goes on.
     rig = make_rig(reachable=lambda position: position[2] < 0.9)
     skill = ScanSkill(TrussPerception(), keep_images=True)
-    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10))
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, fov=FOV))
     result = skill.execute(rig)
     assert result.events.count(Event.UNREACHABLE_VIEWPOINT) == 1
     assert result.events[-1] == Event.COMPLETED
@@ -101,7 +102,7 @@ def test_an_unreachable_viewpoint_is_skipped_and_reported(make_rig):
 
 def test_a_gap_in_coverage_shows_in_the_bands(make_rig):
     skill = ScanSkill(TrussPerception())
-    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, overlap=0.0))
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, fov=FOV, overlap=0.0))
     middle = [v.candidates[0][0][2] for v in skill.planned()][1:-1]
     rig = make_rig(reachable=lambda position: position[2] not in middle)
     result = skill.execute(rig)
@@ -112,16 +113,16 @@ def test_a_gap_in_coverage_shows_in_the_bands(make_rig):
 def test_a_failing_rig_raises_skill_error(make_rig):
     rig = make_rig(fail_on_capture=True)
     skill = ScanSkill(TrussPerception())
-    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10))
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, fov=FOV))
     with pytest.raises(SkillError, match="camera unplugged"):
         skill.execute(rig)
 
 
 def test_the_images_are_kept_only_on_request(make_rig):
     skill = ScanSkill(TrussPerception())
-    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5))
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5, fov=FOV))
     result = skill.execute(make_rig())
     assert result.images == ()
     keeping = ScanSkill(TrussPerception(), keep_images=True)
-    keeping.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5))
+    keeping.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5, fov=FOV))
     assert all(isinstance(i, RGBDImage) for i in keeping.execute(make_rig()).images)
