@@ -356,7 +356,8 @@ class Setup:
 def build(case: Case, folder: Path, seed: int) -> tuple[Setup, str]:
     """The world model of ``case`` and the name of its plant model."""
     model = plant_model(case.trusses, folder)
-    wm = WorldModel()
+    # a synthetic plant of 50 trusses grows taller than a robot frame's plausible 10 m
+    wm = WorldModel(max_extent=100.0)
     plant = wm.load_plant(model, f"bench{case.trusses}")
     wm.set_plant_pose(plant, [PLANT_X, 0.0])
     heights = list(case.heights) or true_heights(

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from pyoxigraph import NamedNode
 
+from reasoner.errors import InputError
 from reasoner.records import HypothesisRecord
 from reasoner.resources import rule_file
 from reasoner.rule_engine import Fact, atoms, fact, solve
@@ -22,6 +23,13 @@ from reasoner.skill_request import TOMATO_TOLERANCE
 from reasoner.world_model import WorldModel
 
 _log = logging.getLogger("hypograph")
+
+
+MAX_HYPOTHESES = 32
+"""Default bound on the hypotheses of one family (``--max-hypotheses``)."""
+
+SOLVE_TIMEOUT = 5.0
+"""Default bound (s) on one association: matching and prediction (``--solve-timeout``)."""
 
 
 def mm(metres: float) -> int:
@@ -41,6 +49,8 @@ class AssociationOutcome:
         bound_reached: the enumeration stopped at ``max_hypotheses``.
         seconds: wall time of facts, solving and writing.
         rules: ground rules of the association program, when statistics were asked for.
+        incomplete: the bound that cut the association short (``hypothesis_bound`` or
+            ``time_bound``), or None.
     """
 
     family: NamedNode
@@ -49,6 +59,7 @@ class AssociationOutcome:
     bound_reached: bool = False
     seconds: float = 0.0
     rules: int | None = None
+    incomplete: str | None = None
 
     @property
     def consistent(self) -> bool:
@@ -65,21 +76,32 @@ class Associator:
         tolerance: measurement tolerance (m) that widens every range of the model.
         tomato_tolerance: tomatoes a cluster may count beyond a truss's maximum (a tomato
             tracked twice across viewpoints) before it is taken for two merged trusses.
-        max_hypotheses: at most this many hypotheses per family; a warning names the bound
-            when association stops there.
+        max_hypotheses: at most this many hypotheses per family; with more optimal matchings
+            the family is written incomplete (``hypothesis_bound``).
+        solve_timeout: seconds the association may take (matching and prediction together);
+            past it the family is written with what was proven by then, incomplete
+            (``time_bound``). None: unbounded.
+
+    An incomplete family is never concluded from: the true matching may be among those left
+    out (``rules/hypotheses.lp``).
     """
 
     def __init__(
-        self, wm: WorldModel, plant: str, *, tolerance: float = 0.02, max_hypotheses: int = 32,
-        tomato_tolerance: int = TOMATO_TOLERANCE,
+        self, wm: WorldModel, plant: str, *, tolerance: float = 0.02,
+        max_hypotheses: int = MAX_HYPOTHESES, tomato_tolerance: int = TOMATO_TOLERANCE,
+        solve_timeout: float | None = SOLVE_TIMEOUT,
     ) -> None:
         if max_hypotheses < 1:
-            raise ValueError("max_hypotheses must be at least 1")
+            raise InputError(f"the hypothesis bound must be at least 1, not {max_hypotheses}")
+        if solve_timeout is not None and not solve_timeout > 0:
+            raise InputError(f"the solve time bound must be a positive number of seconds, "
+                             f"not {solve_timeout}")
         self.wm = wm
         self.plant = plant
         self.tolerance = tolerance
         self.tomato_tolerance = tomato_tolerance
         self.max_hypotheses = max_hypotheses
+        self.solve_timeout = solve_timeout
         self._model: list[Fact] | None = None
 
     def model_facts(self) -> list[Fact]:
@@ -142,16 +164,23 @@ class Associator:
         evidence, regions = self.evidence_facts(task)
         result = solve([rule_file("association")], [*model, *detections, *evidence],
                        optimal_only=True, max_models=self.max_hypotheses + 1,
-                       statistics=statistics)
+                       statistics=statistics, timeout=self.solve_timeout)
+        bound = len(result.models) > self.max_hypotheses
+        incomplete = "time_bound" if result.timed_out else "hypothesis_bound" if bound else None
+        if result.timed_out:
+            _log.warning("association ran past its time bound of %s s with %d matching(s) "
+                         "proven optimal: the family is incomplete, nothing is concluded from it",
+                         self.solve_timeout, len(result.models))
+        elif bound:
+            _log.warning("association stopped at the bound of %d hypotheses (max_hypotheses): "
+                         "the family is incomplete, nothing is concluded from it",
+                         self.max_hypotheses)
         if not result.models:
             family, _ = self.wm.write_family(task, [], derived_from=[*iris, *regions],
-                                             revises=revises, decision=decision)
+                                             revises=revises, decision=decision,
+                                             incomplete=incomplete)
             return AssociationOutcome(family, seconds=time.perf_counter() - start,
-                                      rules=result.stats.rules)
-        bound = len(result.models) > self.max_hypotheses
-        if bound:
-            _log.warning("association stopped at the bound of %d hypotheses (max_hypotheses); "
-                         "the remaining optimal matchings were not written", self.max_hypotheses)
+                                      rules=result.stats.rules, incomplete=incomplete)
         order = {iri.value: i for i, iri in enumerate(iris)}
         matchings = []
         for m in result.models[: self.max_hypotheses]:
@@ -159,7 +188,14 @@ class Associator:
             outliers = sorted((str(d) for (d,) in atoms(m, "outlier", 1)), key=order.__getitem__)
             matchings.append((assign, outliers))
         matchings.sort(key=lambda am: sorted((order[d], t) for d, t in am[0].items()))
-        predictions = self._predictions(model, detections, [a for a, _ in matchings])
+        left = None if self.solve_timeout is None else max(
+            0.001, self.solve_timeout - (time.perf_counter() - start))
+        predictions = self._predictions(model, detections, [a for a, _ in matchings], left)
+        if predictions is None:
+            incomplete = "time_bound"
+            _log.warning("prediction ran past the association's time bound of %s s: the family "
+                         "is incomplete", self.solve_timeout)
+            predictions = [{} for _ in matchings]
         records = [
             HypothesisRecord(
                 associations={NamedNode(d): NamedNode(t) for d, t in
@@ -171,17 +207,20 @@ class Associator:
             for i, (assign, outliers) in enumerate(matchings)
         ]
         family, hypotheses = self.wm.write_family(task, records, derived_from=[*iris, *regions],
-                                                  revises=revises, decision=decision)
+                                                  revises=revises, decision=decision,
+                                                  incomplete=incomplete)
         return AssociationOutcome(family, hypotheses, records, bound,
-                                  time.perf_counter() - start, result.stats.rules)
+                                  time.perf_counter() - start, result.stats.rules, incomplete)
 
     @staticmethod
     def _predictions(
         model: list[Fact],
         detections: list[Fact],
         matchings: list[dict[str, str]],
-    ) -> list[dict[str, tuple[int, int]]]:
-        """Where each matching expects the trusses it leaves missing (mm), via prediction.lp.
+        timeout: float | None,
+    ) -> list[dict[str, tuple[int, int]]] | None:
+        """Where each matching expects the trusses it leaves missing (mm), via prediction.lp;
+        None if that ran past ``timeout``.
 
         Matchings that leave nothing missing need no prediction, and when none does, the rule
         file is not run at all.
@@ -195,7 +234,9 @@ class Associator:
         for i in incomplete:
             facts.append(fact("hypothesis", i, 0))
             facts += [fact("assoc", i, d, t) for d, t in matchings[i].items()]
-        result = solve([rule_file("prediction")], facts, max_models=1)
+        result = solve([rule_file("prediction")], facts, max_models=1, timeout=timeout)
+        if result.timed_out or not result.models:
+            return None
         for h, t, lo, hi in atoms(result.models[0], "predicted", 4):
             out[int(h)][str(t)] = (int(lo), int(hi))
         return out

@@ -200,6 +200,26 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return experiment.cmd_experiment(args)
 
 
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is not at least 1")
+    return value
+
+
+def _positive_seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not 0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"{text} is not a positive, finite number of seconds")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="hypograph",
@@ -248,6 +268,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--save-images", metavar="DIR", help="save every camera image as PNG")
     p.add_argument("--width", type=int, default=320, help="image width (height = 3/4)")
     p.add_argument("--plant", help="plant name in the world model (default: the scenario's prior)")
+    p.add_argument("--max-hypotheses", type=_positive_int, metavar="N",
+                   help="at most N hypotheses per family; a family with more is incomplete and "
+                        "the task ends undetermined (default: the world model's "
+                        "hg:ReasoningBounds, else 32)")
+    p.add_argument("--solve-timeout", type=_positive_seconds, metavar="S",
+                   help="bound in seconds on each clingo solve; a result cut short is never "
+                        "concluded from (default: the world model's hg:ReasoningBounds, else 5)")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("report", help="print the report of a stored task, rebuilt from the world model")

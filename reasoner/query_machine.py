@@ -19,7 +19,13 @@ from dataclasses import dataclass, field
 
 from pyoxigraph import NamedNode
 
-from reasoner.association import AssociationOutcome, Associator, mm
+from reasoner.association import (
+    MAX_HYPOTHESES,
+    SOLVE_TIMEOUT,
+    AssociationOutcome,
+    Associator,
+    mm,
+)
 from reasoner.errors import RuleError, SkillError
 from reasoner.records import DetectionRecord, ExecutionRecord, LookedRegion, SkillDescription
 from reasoner.resources import rule_file
@@ -36,7 +42,7 @@ DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_dete
                     "select_family_inputs", "select_current_family", "select_family_state",
                     "select_looked_regions")
 SHOWN = ("refuted", "concluded", "associate", "done", "done_with", "undetermined", "continue",
-         "next", "no_consistent")
+         "next", "no_consistent", "cut_short")
 """The atoms of ``decide.lp`` a decision record keeps (the rest follow from them)."""
 
 
@@ -55,14 +61,35 @@ class Timing:
 
 @dataclass
 class TaskOutcome:
-    """How a task ended."""
+    """How a task ended; ``reason`` says why when it ended undetermined."""
 
     task: NamedNode
     status: str
+    reason: str = ""
     concluded: NamedNode | None = None
     decisions: int = 0
     associations: list[AssociationOutcome] = field(default_factory=list)
     timing: Timing = field(default_factory=Timing)
+
+
+class _CutShort(Exception):
+    """A solve of the decision itself ran past its time bound."""
+
+
+_REASONS = {
+    "no_consistent": "no hypothesis is consistent with the evidence",
+    "no_skill_left": "hypotheses remain and no skill is left",
+    "cut_short(time_bound)": "the association ran past its time bound: the family is "
+                             "incomplete, nothing is concluded from it",
+    "cut_short(hypothesis_bound)": "the association found more optimal matchings than the "
+                                   "hypothesis bound: the family is incomplete, nothing is "
+                                   "concluded from it",
+}
+
+
+def _why(d: _Decision) -> str:
+    reasons = [str(r) for (r,) in d.get("undetermined", 1)]
+    return "; ".join(_REASONS.get(r, r) for r in reasons) or "nothing is left to do"
 
 
 @dataclass(frozen=True)
@@ -85,7 +112,11 @@ class QueryMachine:
         executors: skill executors by the executor name of their description
             (``hg:executorName``), e.g. ``{"scan": …, "look_around": …}``.
         tolerance: measurement tolerance (m) used by the rules.
-        max_hypotheses: bound on the hypotheses of one family.
+        max_hypotheses: bound on the hypotheses of one family (None: the world model's
+            ``hg:ReasoningBounds`` if it states one, else 32); a family with more is incomplete.
+        solve_timeout: bound (s) on each clingo solve (None: the world model's, else 5 s); an
+            association past it gives an incomplete family, a decision past it ends the task.
+            Either way the task ends undetermined, never concluded from a truncated result.
         max_decisions: safety bound on the loop.
         reobserve_radius: a new detection closer than this (m) to an earlier one of a similar
             size may be the same truss seen again (``rules/reobservation.lp`` decides).
@@ -99,7 +130,8 @@ class QueryMachine:
         executors: Mapping[str, SkillExecutor],
         *,
         tolerance: float = 0.02,
-        max_hypotheses: int = 32,
+        max_hypotheses: int | None = None,
+        solve_timeout: float | None = None,
         max_decisions: int = 40,
         reobserve_radius: float = 0.06,
         on_step: Callable[[str], None] | None = None,
@@ -107,7 +139,14 @@ class QueryMachine:
         self.wm = wm
         self.plant = plant
         self.executors = dict(executors)
-        self.associator = Associator(wm, plant, tolerance=tolerance, max_hypotheses=max_hypotheses)
+        configured = wm.reasoning_bounds()
+        self.max_hypotheses = (max_hypotheses if max_hypotheses is not None else
+                               configured[0] if configured[0] is not None else MAX_HYPOTHESES)
+        self.solve_timeout = (solve_timeout if solve_timeout is not None else
+                              configured[1] if configured[1] is not None else SOLVE_TIMEOUT)
+        self.associator = Associator(wm, plant, tolerance=tolerance,
+                                     max_hypotheses=self.max_hypotheses,
+                                     solve_timeout=self.solve_timeout)
         self.max_decisions = max_decisions
         self.reobserve_radius = reobserve_radius
         self.on_step = on_step or (lambda _: None)
@@ -145,6 +184,8 @@ class QueryMachine:
         if current is not None:
             facts.append(fact("current", current.iri.value))
             facts += [fact("used", current.iri.value, x.value) for x in current.derived_from]
+            if current.incomplete is not None:
+                facts.append(fact("incomplete", current.iri.value, constant(current.incomplete)))
         for h in self.wm.family_state(task):
             facts.append(fact("hypothesis", h.iri.value, h.family.value))
             facts += [fact("assoc", h.iri.value, d.value, t.value)
@@ -166,9 +207,11 @@ class QueryMachine:
         t0 = time.perf_counter()
         facts = self.decision_facts(task)
         t1 = time.perf_counter()
-        result = solve([rule_file("decide")], facts, max_models=1)
+        result = solve([rule_file("decide")], facts, max_models=1, timeout=self.solve_timeout)
         outcome.timing.queries += t1 - t0
         outcome.timing.rules += time.perf_counter() - t1
+        if result.timed_out:
+            raise _CutShort(f"rules/decide.lp ran past its time bound of {self.solve_timeout} s")
         if not result.models:
             raise RuleError("rules/decide.lp has no answer set for the facts of this decision")
         d = _Decision(result.models[0])
@@ -183,6 +226,18 @@ class QueryMachine:
     def run(self, task: NamedNode) -> TaskOutcome:
         """Run ``task`` to its end; return how it ended."""
         outcome = TaskOutcome(task, "running")
+        try:
+            return self._run(task, outcome)
+        except _CutShort as cut:
+            # a decision or a re-observation cut short by its time bound: record it, conclude
+            # nothing
+            self.wm.write_decision(task, rule_files=[], atoms=["undetermined(cut_short(time_bound))"],
+                                   queries=[], status="undetermined")
+            outcome.status, outcome.reason = "undetermined", str(cut)
+            self.on_step(f"undetermined: {cut}")
+            return outcome
+
+    def _run(self, task: NamedNode, outcome: TaskOutcome) -> TaskOutcome:
         refuted: set[tuple[str, str]] = set()
         for _ in range(self.max_decisions):
             d, decision = self.decide(task, outcome)
@@ -205,13 +260,12 @@ class QueryMachine:
                 return outcome
             if d.has("undetermined"):
                 outcome.status = "undetermined"
-                self.on_step("undetermined: " + ("no hypothesis is consistent with the evidence"
-                                                 if d.get("no_consistent", 1) else
-                                                 "hypotheses remain and no skill is left"))
+                outcome.reason = _why(d)
+                self.on_step(f"undetermined: {outcome.reason}")
                 return outcome
             self._execute(task, self._next_request(d))
         _log.warning("the task stopped after %d decisions (max_decisions)", self.max_decisions)
-        outcome.status = "undetermined"
+        outcome.status, outcome.reason = "undetermined", "the decision bound was reached"
         return outcome
 
     def _associate(
@@ -221,11 +275,12 @@ class QueryMachine:
         outcome.associations.append(result)
         outcome.timing.association += result.seconds
         why = ", ".join(r.replace("_", " ") for r in reasons)
+        cut = f", cut short by the {result.incomplete.replace('_', ' ')}" if result.incomplete else ""
         if not result.consistent:
-            self.on_step(f"association ({why}): no consistent hypothesis, the detections fit no "
-                         "matching to the model")
+            self.on_step(f"association ({why}): no consistent hypothesis"
+                         + (cut or ", the detections fit no matching to the model"))
         else:
-            self.on_step(f"association ({why}): {len(result.hypotheses)} hypothesis(es)")
+            self.on_step(f"association ({why}): {len(result.hypotheses)} hypothesis(es){cut}")
 
     def _skill(self, iri: Value) -> SkillDescription:
         skill = self._skills.get(str(iri))
@@ -258,7 +313,11 @@ class QueryMachine:
                   for k in known]
         facts += [fact("new", i, *(mm(v) for v in det.position), det.tomatoes)
                   for i, det in enumerate(record.detections)]
-        result = solve([rule_file("reobservation")], facts, max_models=1)
+        result = solve([rule_file("reobservation")], facts, max_models=1,
+                       timeout=self.solve_timeout)
+        if result.timed_out:
+            raise _CutShort(f"rules/reobservation.lp ran past its time bound of "
+                            f"{self.solve_timeout} s")
         return {int(i): NamedNode(str(k)) for i, k in atoms(result.models[0], "reobserves", 2)}
 
     def seen_empty(self, looked: tuple[float, float],

@@ -176,11 +176,13 @@ class HypothesisInfo:
 
 @dataclass(frozen=True)
 class FamilyInfo:
-    """A task's current hypothesis family and what it was derived from (detections, regions)."""
+    """A task's current hypothesis family, what it was derived from (detections, regions) and,
+    if a bound cut its association short, which (``hypothesis_bound``, ``time_bound``)."""
 
     iri: NamedNode
     sequence: int
     derived_from: tuple[NamedNode, ...]
+    incomplete: str | None = None
 
 
 @dataclass

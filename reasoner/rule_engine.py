@@ -73,6 +73,9 @@ class SolveResult:
         exhausted: whether every answer set was enumerated (False when stopped by max_models).
         stats: timing and size of the run.
         messages: clingo warnings that did not stop the run, one line each.
+        timed_out: the time bound ran out before the search ended: ``models`` holds what was
+            found by then (with ``optimal_only``, only answer sets already proven optimal), and
+            nothing says it is all of them.
     """
 
     models: list[frozenset[clingo.Symbol]]
@@ -80,6 +83,7 @@ class SolveResult:
     exhausted: bool
     stats: SolveStats
     messages: list[str] = field(default_factory=list)
+    timed_out: bool = False
 
 
 def term(value: Term) -> clingo.Symbol:
@@ -167,6 +171,7 @@ def solve(
     max_models: int = 0,
     project: bool = False,
     statistics: bool = False,
+    timeout: float | None = None,
 ) -> SolveResult:
     """Ground the rule files with the facts and enumerate the answer sets.
 
@@ -179,6 +184,9 @@ def solve(
         project: enumerate answer sets that differ in their shown atoms only once (clingo
             ``--project``, on ``#project`` directives if the rules have any).
         statistics: also report the number of ground rules (costs about a millisecond).
+        timeout: a bound (seconds) on grounding and search together; past it the search is
+            stopped and the result says ``timed_out``. (clingo cannot interrupt grounding: a
+            grounding that alone runs past the bound is not searched at all.) None: no bound.
 
     Returns:
         The shown atoms of each answer set, and how the run went.
@@ -221,9 +229,23 @@ def solve(
     grounded = time.perf_counter()
 
     models: list[frozenset[clingo.Symbol]] = []
-    stopped = False
-    with control.solve(yield_=True) as handle:
-        for model in handle:
+    stopped = timed_out = False
+    deadline = None if timeout is None else start + timeout
+    if deadline is not None and grounded >= deadline:
+        return SolveResult(models=[], satisfiable=False, exhausted=False,
+                           stats=SolveStats(grounded - start, 0.0, None),
+                           messages=list(messages.other), timed_out=True)
+    with control.solve(yield_=True, async_=True) as handle:
+        while True:
+            handle.resume()
+            left = None if deadline is None else max(0.0, deadline - time.perf_counter())
+            if not handle.wait(left):
+                handle.cancel()
+                timed_out = True
+                break
+            model = handle.model()
+            if model is None:
+                break
             if optimal_only and model.cost and not model.optimality_proven:
                 continue
             models.append(frozenset(model.symbols(shown=True)))
@@ -240,9 +262,10 @@ def solve(
     return SolveResult(
         models=models,
         satisfiable=bool(models) or bool(outcome.satisfiable),
-        exhausted=not stopped and bool(outcome.exhausted),
+        exhausted=not stopped and not timed_out and bool(outcome.exhausted),
         stats=SolveStats(grounded - start, solved - grounded, rules),
         messages=list(messages.other),
+        timed_out=timed_out,
     )
 
 

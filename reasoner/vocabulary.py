@@ -41,6 +41,7 @@ HG = Namespace(
     Task concerns Hypothesis HypothesisFamily inFamily Association detection object Outlier
     Prediction Refutation refutes evidence Conclusion confirms anchoredAt
     Decision ruleFile derivedAtom query status
+    incomplete ReasoningBounds maxHypotheses solveTimeout
     scenario episode seed""",
 )
 TOM = Namespace(

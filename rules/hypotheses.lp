@@ -12,6 +12,8 @@
 %   truss(T, Rank)            model truss T (matching.lp: what a hypothesis leaves missing).
 %   current(F)                F is the task's current family (it may hold no hypothesis at all,
 %                             when no matching was consistent).
+%   incomplete(F, R)          a bound R (hypothesis_bound, time_bound) cut the association of
+%                             family F short: it may lack the true matching.
 %   hypothesis(H, F)          hypothesis H belongs to family F.
 %   assoc(H, D, T)            under H, detection D is model truss T.
 %   predicted(H, T, Lo, Hi)   under H, missing T lies at heights [Lo, Hi] (prediction.lp).
@@ -24,14 +26,17 @@
 %   possible(H)               H is not refuted.
 %   looked_at(H, T)           a look covered the whole range H predicts for missing T (looking
 %                             there again would tell nothing new).
-%   concluded(H)              H is the only possible hypothesis of its family.
+%   concluded(H)              H is the only possible hypothesis of a complete family.
 %   no_consistent(F)          no hypothesis of family F is possible.
+%   cut_short(R)              the current family is incomplete, cut short by bound R: nothing
+%                             can be concluded from it (the task ends undetermined: task.lp).
 
 #include "matching.lp".
 #include "evidence.lp".
 
 #defined current/1.
 #defined truss/2.
+#defined incomplete/2.
 
 refuted(H, E, T) :- missing(H, T), inside((H, T), E), empty(E, _, _).
 refuted(H) :- refuted(H, _, _).
@@ -41,11 +46,13 @@ possible(H) :- hypothesis(H, _), not refuted(H).
 family(F) :- hypothesis(_, F).
 family(F) :- current(F).
 possible_count(F, N) :- family(F), N = #count { H : possible(H), hypothesis(H, F) }.
-concluded(H) :- possible(H), hypothesis(H, F), possible_count(F, 1).
+concluded(H) :- possible(H), hypothesis(H, F), possible_count(F, 1), not incomplete(F, _).
 no_consistent(F) :- possible_count(F, 0).
+cut_short(R) :- current(F), incomplete(F, R).
 
 #show refuted/3.
 #show possible/1.
 #show looked_at/2.
 #show concluded/1.
 #show no_consistent/1.
+#show cut_short/1.

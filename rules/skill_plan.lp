@@ -24,6 +24,8 @@
 %   done                      optional: the task is done (task.lp); then nothing is planned.
 %   associate                 optional: the detections must be matched again first (update.lp);
 %                             then nothing is planned either.
+%   cut_short(R)              optional: the current family is incomplete (hypotheses.lp): no
+%                             look can make a conclusion from it, so none is planned.
 %
 % Output
 %   plan(S)                   run region-scan skill S.
@@ -42,11 +44,13 @@
 #defined missing/2.
 #defined done/0.
 #defined associate/0.
+#defined cut_short/1.
 
 associated :- assoc(_, _, _).
 scanned :- executed(S), capability(S, region_scan).
 waiting :- done.
 waiting :- associate.
+waiting :- cut_short(_).
 
 plan(S) :- skill(S), capability(S, region_scan), not associated, not scanned, not waiting.
 

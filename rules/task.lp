@@ -11,6 +11,8 @@
 %   concluded(H)              optional: H is the only possible hypothesis of its family.
 %   assoc(H, D, T)            optional: under H, detection D is model truss T.
 %   associate                 optional: the detections must be matched again first (update.lp).
+%   cut_short(R)              optional: the current family is incomplete, cut short by bound R
+%                             (hypotheses.lp).
 %   skill_left                optional: a skill is planned (skill_plan.lp).
 %
 % Output
@@ -19,6 +21,9 @@
 %   continue                  not done, and there is something to do: associate or run a skill.
 %   undetermined              not done, and nothing left to do: the episode ends without a
 %                             conclusion.
+%   undetermined(Why)         why: cut_short(R) (a bound cut the association short; nothing
+%                             else is done then), no_consistent (no hypothesis fits the
+%                             evidence), or no_skill_left (hypotheses remain, no look is left).
 %
 % done does not depend on skill_left, so skill_plan.lp may test "not done" (see decide.lp).
 
@@ -26,17 +31,26 @@
 #defined assoc/3.
 #defined associate/0.
 #defined skill_left/0.
+#defined cut_short/1.
+#defined no_consistent/1.
+#defined current/1.
 
 covers(H, T) :- assoc(H, _, T).
 lacks(H) :- concluded(H), required(T), not covers(H, T).
-done_with(H) :- concluded(H), not lacks(H), not associate.
+stopped :- cut_short(_).
+done_with(H) :- concluded(H), not lacks(H), not associate, not stopped.
 done :- done_with(_).
 
-continue :- not done, associate.
-continue :- not done, skill_left.
-undetermined :- not done, not associate, not skill_left.
+continue :- not done, not stopped, associate.
+continue :- not done, not stopped, skill_left.
+undetermined :- not done, not continue.
+
+undetermined(cut_short(R)) :- undetermined, cut_short(R).
+undetermined(no_consistent) :- undetermined, not stopped, current(F), no_consistent(F).
+undetermined(no_skill_left) :- undetermined, not stopped, not undetermined(no_consistent).
 
 #show done/0.
 #show done_with/1.
 #show continue/0.
 #show undetermined/0.
+#show undetermined/1.

@@ -16,6 +16,8 @@
 %                             an earlier detection are not: reobservation.lp).
 %   empty(E, Lo, Hi)          optional: a targeted look E saw no truss at heights [Lo, Hi].
 %   no_consistent(F)          optional: no hypothesis of family F is possible (hypotheses.lp).
+%   cut_short(R)              optional: the current family is incomplete (hypotheses.lp): it is
+%                             not matched again (the task ends undetermined instead).
 %
 % Output
 %   associate(first)          a skill ran and nothing was matched yet.
@@ -30,12 +32,13 @@
 #defined detected/1.
 #defined empty/3.
 #defined no_consistent/1.
+#defined cut_short/1.
 
 matched_before :- current(_).
 associate(first) :- executed(_), not matched_before.
 associate(new_detection) :- detected(D), current(F), not used(F, D).
 associate(new_evidence) :- no_consistent(F), current(F), empty(E, _, _), not used(F, E).
-associate :- associate(_).
+associate :- associate(_), not cut_short(_).
 
 #show associate/1.
 #show associate/0.

@@ -67,6 +67,7 @@ def run_episode(
     store: str | None = None, endpoint: str | None = None, plant: str | None = None,
     gui: bool = False, width: int = 320, save_images: str | None = None,
     on_step: Callable[[str], None] | None = None, split_merged: bool = True,
+    max_hypotheses: int | None = None, solve_timeout: float | None = None,
 ) -> Report:
     """Run one episode and return its report (the JSON object of ``run --json``, plus extras).
 
@@ -84,7 +85,8 @@ def run_episode(
         sampled = setup.episode
         wm.insert(ground_truth_quads(task, setup.plant, (sampled.scenario, sampled.index,
                                                          sampled.seed), sampled.ground_truth()))
-        machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step)
+        machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step,
+                               max_hypotheses=max_hypotheses, solve_timeout=solve_timeout)
         result = machine.run(task)
         report = build_report(wm, task)
         report["seconds"] = {
@@ -123,6 +125,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         args.scenario or DEFAULT_SCENARIO, args.episode, args.seed, store=args.store,
         endpoint=args.endpoint, plant=args.plant, gui=args.gui, width=args.width,
         save_images=args.save_images,
+        max_hypotheses=args.max_hypotheses, solve_timeout=args.solve_timeout,
         on_step=None if args.json else (lambda line: print(f"… {line}", file=sys.stderr)),
     )
     print(json.dumps(report, indent=2) if args.json else format_report(report))

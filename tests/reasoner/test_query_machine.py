@@ -4,9 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pyoxigraph as ox
 import pytest
 
 from reasoner.query_machine import QueryMachine, TaskOutcome
+from reasoner.vocabulary import SKILLS_GRAPH
 from reasoner.world_model import WorldModel
 from tests.reasoner.fake_world import FakeTruss, FakeWorld
 
@@ -20,6 +22,14 @@ def _run(world: FakeWorld, model: str = "three_truss") -> tuple[WorldModel, Task
     task = wm.start_task(plant)
     outcome = QueryMachine(wm, plant, world.executors()).run(task)  # type: ignore[arg-type]
     return wm, outcome
+
+
+def _run_with(world: FakeWorld, **options: float) -> tuple[WorldModel, TaskOutcome]:
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    task = wm.start_task(plant)
+    return wm, QueryMachine(wm, plant, world.executors(), **options).run(task)  # type: ignore[arg-type]
 
 
 def _concluded(wm: WorldModel, outcome: TaskOutcome) -> dict[str, float]:
@@ -146,3 +156,67 @@ def test_skill_configuration_comes_from_the_plant_model() -> None:
     truss1 = wm.trusses("three_truss")[0]
     look = look_request(wm, "three_truss", by_capability["TargetedLook"], truss1.iri, (0.32, 0.42))
     assert look.target == pytest.approx((0.95, 0.10, 0.37)) and look.looked == (0.32, 0.42)
+
+
+AMBIGUOUS = [FakeTruss((0.87, 0, 0.465)), FakeTruss((0.87, 0, 0.665)),
+             FakeTruss((0.87, 0, 0.90), hidden_from_front=True)]
+
+
+@pytest.mark.parametrize(
+    ("bounds", "incomplete"),
+    [({"max_hypotheses": 1}, "hypothesis_bound"), ({"association_timeout": 1e-9}, "time_bound")],
+    ids=["hypothesis-bound", "time-bound"],
+)
+def test_a_family_cut_short_by_a_bound_is_recorded_and_never_concluded_from(
+    bounds: dict[str, float], incomplete: str
+) -> None:
+    # the scan fits two matchings: with one hypothesis allowed, or no time to prove the optimum,
+    # the family is incomplete, and the look that would have told them apart is not even made
+    world = FakeWorld(list(AMBIGUOUS))
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    task = wm.start_task(plant)
+    machine = QueryMachine(wm, plant, world.executors(),  # type: ignore[arg-type]
+                           max_hypotheses=int(bounds.get("max_hypotheses", 32)))
+    if "association_timeout" in bounds:   # only the association: the decisions still have time
+        machine.associator.solve_timeout = bounds["association_timeout"]
+    outcome = machine.run(task)
+    assert outcome.status == "undetermined" and outcome.concluded is None
+    assert "incomplete" in outcome.reason and world.calls == ["scan"]
+    current = wm.current_family(task)
+    assert current is not None and current.incomplete == incomplete
+    assert wm.conclusion(task) is None
+    atoms = [r["atom"].value for r in wm.select(
+        """PREFIX hg: <https://w3id.org/hypograph/core#>
+        SELECT ?task ?atom WHERE { GRAPH ?g { ?d hg:partOfTask ?task ; hg:derivedAtom ?atom } }""",
+        {"task": task})]
+    assert f"undetermined(cut_short({incomplete}))" in atoms
+
+
+def test_a_decision_past_its_time_bound_ends_the_task_undetermined_and_says_so() -> None:
+    world = FakeWorld(list(AMBIGUOUS))
+    wm, outcome = _run_with(world, solve_timeout=1e-9)
+    assert outcome.status == "undetermined" and world.calls == []
+    assert outcome.reason == "rules/decide.lp ran past its time bound of 1e-09 s"
+    (status,) = [r["status"].value for r in wm.select(
+        """PREFIX hg: <https://w3id.org/hypograph/core#>
+        SELECT ?task ?status WHERE { GRAPH ?g { ?d hg:partOfTask ?task ; hg:status ?status } }""",
+        {"task": outcome.task})]
+    assert status == "undetermined"
+
+
+def test_the_bounds_come_from_the_world_model_unless_the_caller_sets_them() -> None:
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    assert (QueryMachine(wm, plant, {}).max_hypotheses, QueryMachine(wm, plant, {}).solve_timeout) \
+        == (32, 5.0)
+    bounds = ox.NamedNode("https://w3id.org/hypograph/robot/bounds")
+    hg = "https://w3id.org/hypograph/core#"
+    wm.insert([ox.Quad(bounds, ox.NamedNode("http://www.w3.org/1999/02/22-rdf-syntax-ns#type"),
+                       ox.NamedNode(hg + "ReasoningBounds"), SKILLS_GRAPH),
+               ox.Quad(bounds, ox.NamedNode(hg + "maxHypotheses"), ox.Literal(4), SKILLS_GRAPH),
+               ox.Quad(bounds, ox.NamedNode(hg + "solveTimeout"), ox.Literal(0.5), SKILLS_GRAPH)])
+    machine = QueryMachine(wm, plant, {})
+    assert (machine.max_hypotheses, machine.solve_timeout) == (4, 0.5)
+    assert QueryMachine(wm, plant, {}, max_hypotheses=8).max_hypotheses == 8

@@ -60,13 +60,30 @@ CASES = [
     pytest.param(
         PLANT + "executed(scan). executed(look). detected(d1). looked(look1, 260, 320). "
         "empty(look1, 260, 320). current(f2). used(f2, d1). used(f2, look1).",
-        "no_consistent(f2) undetermined",
+        "no_consistent(f2) undetermined undetermined(no_consistent)",
         id="no-consistent-matching-with-all-evidence-is-undetermined",
     ),
     pytest.param(
         AFTER_SCAN + "executed(look). looked(look1, 260, 320). looked(look2, 820, 970).",
-        "undetermined",
+        "undetermined undetermined(no_skill_left)",
         id="hypotheses-remain-and-every-look-was-made-is-undetermined",
+    ),
+    pytest.param(
+        AFTER_SCAN + "incomplete(f1, time_bound).",
+        "undetermined undetermined(cut_short(time_bound))",
+        id="a-family-cut-short-by-the-time-bound-ends-the-task-undetermined",
+    ),
+    pytest.param(
+        PLANT + "executed(scan). detected(d1). detected(d2). detected(d3). current(f2). "
+        "used(f2, d1). used(f2, d2). used(f2, d3). incomplete(f2, hypothesis_bound). "
+        "hypothesis(h3, f2). assoc(h3, d1, truss1). assoc(h3, d2, truss2). assoc(h3, d3, truss3).",
+        "undetermined undetermined(cut_short(hypothesis_bound))",
+        id="the-one-hypothesis-written-of-a-family-cut-short-is-no-conclusion",
+    ),
+    pytest.param(
+        AFTER_SCAN + "incomplete(f1, time_bound). detected(d3).",
+        "associate(new_detection) undetermined undetermined(cut_short(time_bound))",
+        id="a-family-cut-short-is-not-matched-again",
     ),
 ]
 

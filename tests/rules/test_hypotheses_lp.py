@@ -13,7 +13,7 @@ TWO_HYPOTHESES = TRUSSES + (
     "hypothesis(h2, f1). assoc(h2, d1, truss2). assoc(h2, d2, truss3). "
     "predicted(h2, truss1, 280, 305). "
 )
-SHOWN = ("refuted", "possible", "concluded", "no_consistent", "looked_at")
+SHOWN = ("refuted", "possible", "concluded", "no_consistent", "looked_at", "cut_short")
 
 # (facts, the one answer set: refuted/3, possible/1, concluded/1, no_consistent/1, looked_at/2)
 CASES = [
@@ -63,6 +63,13 @@ CASES = [
                  id="a-single-hypothesis-is-concluded"),
     pytest.param("current(f1).", "no_consistent(f1)",
                  id="a-family-without-hypotheses-has-no-consistent-one"),
+    pytest.param("current(f1). hypothesis(h1, f1). incomplete(f1, hypothesis_bound).",
+                 "possible(h1) cut_short(hypothesis_bound)",
+                 id="the-only-hypothesis-of-an-incomplete-family-is-not-concluded"),
+    pytest.param("current(f2). hypothesis(h1, f1). incomplete(f1, time_bound). "
+                 "hypothesis(h2, f2).",
+                 "possible(h1) possible(h2) concluded(h2)",
+                 id="only-the-current-family-being-cut-short-stops-the-task"),
     pytest.param(
         TWO_HYPOTHESES + "hypothesis(g1, f2). hypothesis(g2, f2). empty(look1, 260, 320).",
         "refuted(h2,look1,truss1) possible(h1) concluded(h1) possible(g1) possible(g2)",

@@ -69,6 +69,8 @@ CASES = [
     pytest.param(SKILLS + HYPOTHESES + "done.", "", id="nothing-when-done"),
     pytest.param(SKILLS + "done.", "", id="not-even-a-scan-when-done"),
     pytest.param(SKILLS + "associate.", "", id="nothing-while-the-detections-wait-to-be-matched"),
+    pytest.param(SKILLS + "executed(scan). cut_short(time_bound). " + HYPOTHESES, "",
+                 id="no-look-at-a-family-cut-short"),
     pytest.param(
         SKILLS + "skill(scan2). capability(scan2, region_scan).",
         "plan(scan) plan(scan2) skill_left next(scan)",

@@ -27,7 +27,7 @@ CASES = [
     ),
     pytest.param(
         REQUIRED + "assoc(h1, d1, truss1). assoc(h1, d2, truss2). concluded(h1).",
-        "undetermined",
+        "undetermined undetermined(no_skill_left)",
         id="no-skill-left-before-done-is-undetermined",
     ),
     pytest.param(
@@ -36,7 +36,18 @@ CASES = [
         "done done_with(h1)",
         id="trusses-above-the-leaf-removal-level-are-not-required",
     ),
-    pytest.param(REQUIRED, "undetermined", id="nothing-at-all-is-undetermined"),
+    pytest.param(REQUIRED, "undetermined undetermined(no_skill_left)",
+                 id="nothing-at-all-is-undetermined"),
+    pytest.param(
+        REQUIRED + ALL_THREE + "concluded(h1). cut_short(time_bound). skill_left. associate.",
+        "undetermined undetermined(cut_short(time_bound))",
+        id="a-family-cut-short-is-undetermined-whatever-is-left",
+    ),
+    pytest.param(
+        REQUIRED + "current(f1). no_consistent(f1).",
+        "undetermined undetermined(no_consistent)",
+        id="no-consistent-hypothesis-says-so",
+    ),
     pytest.param(REQUIRED + "skill_left.", "continue", id="nothing-yet-but-a-skill-left-goes-on"),
     pytest.param(
         REQUIRED + ALL_THREE + "concluded(h1). associate.",

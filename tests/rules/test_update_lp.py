@@ -26,6 +26,8 @@ CASES = [
                  id="no-consistent-hypothesis-with-all-evidence-used-ends-it"),
     pytest.param(SCANNED + FAMILY + "no_consistent(f0). empty(e1, 280, 305).", "",
                  id="only-the-current-family-counts"),
+    pytest.param(SCANNED + FAMILY + "detected(d3). cut_short(time_bound).",
+                 "associate(new_detection)", id="a-family-cut-short-is-not-matched-again"),
 ]
 
 
