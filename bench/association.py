@@ -87,7 +87,7 @@ SCAN_SKILL = NamedNode("https://w3id.org/hypograph/skill/a")
 SHIPPED = {3: "three_truss", 4: "four_truss"}
 """Plant models shipped in ontology/plants/, by number of trusses."""
 
-TARGETS_MS = {(4, 6): 5.0, (20, 24): 50.0}
+TARGETS_MS = {(4, 6): 5.0, (20, 24): 50.0, (50, 60): 200.0}
 """Target: median association time with writing the hypotheses."""
 
 
@@ -126,6 +126,8 @@ CASES = (
     Case(6, 8),
     Case(10, 12, hidden=(5,)),
     Case(20, 24, hidden=(10,)),
+    # a row's worth of trusses in one association (the target for several plants at once)
+    Case(50, 60, hidden=(25,)),
 )
 
 OUTLIER_KINDS = ("beside", "split", "stray")

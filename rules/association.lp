@@ -82,23 +82,18 @@ cand(D, T) :-
 
 % D1 as T1 and D2 as T2 (T1 below T2) cannot hold together: their heights break the relation,
 % or, for trusses without a chain of spacings between them, their order.
-% Both heights are measured, each within Tol, so their difference gets Tol once more than reach/4.
-conflict(D1, T1, D2, T2) :-
-    cand(D1, T1), reach(T1, T2, Lo, _), linked(T1, T2), cand(D2, T2), D1 != D2,
-    detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < Lo - Tol.
-conflict(D1, T1, D2, T2) :-
-    cand(D1, T1), reach(T1, T2, _, Hi), linked(T1, T2), cand(D2, T2), D1 != D2,
-    detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 > Hi + Tol.
+:- assign(D1, T1), assign(D2, T2), linked(T1, T2), reach(T1, T2, Lo, _), D1 != D2,
+   detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < Lo - Tol.
+:- assign(D1, T1), assign(D2, T2), linked(T1, T2), reach(T1, T2, _, Hi), D1 != D2,
+   detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 > Hi + Tol.
 unlinked(T1, T2) :- truss(T1, R1), truss(T2, R2), R1 < R2, not linked(T1, T2).
-conflict(D1, T1, D2, T2) :-
-    unlinked(T1, T2), cand(D1, T1), cand(D2, T2), D1 != D2,
-    detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < -Tol.
+:- assign(D1, T1), assign(D2, T2), unlinked(T1, T2), D1 != D2,
+   detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < -Tol.
 
 % --- The matching --------------------------------------------------------------------------
 
 { assign(D, T) : cand(D, T) } 1 :- detection(D, _, _).
 :- truss(T, _), 2 { assign(D, T) : cand(D, T) }.
-:- conflict(D1, T1, D2, T2), assign(D1, T1), assign(D2, T2).
 
 matched(D) :- assign(D, _).
 outlier(D) :- detection(D, _, _), not matched(D).
@@ -109,6 +104,8 @@ outlier(D) :- detection(D, _, _), not matched(D).
 
 hypothesis(matching, matching).
 assoc(matching, D, T) :- assign(D, T).
+% Only a truss whose window meets an empty region can have its predicted range inside it.
+ranged(matching, T) :- window(T, Lo, Hi), empty(_, ELo, EHi), Lo <= EHi, ELo <= Hi.
 
 :- missing(matching, T), window(T, _, _), inside((matching, T), E), empty(E, _, _).
 

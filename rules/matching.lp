@@ -11,6 +11,8 @@
 %   assoc(H, D, T)            optional: under H, detection D is model truss T.
 %   detection(D, Z, R)        optional: truss detection D, Z above the stem base.
 %   window/3, reach/4         from geometry.lp (optional: without them no bound is derived).
+%   ranged(H, T)              optional: derive the bounds of missing T under H (prediction.lp
+%                             wants them all; association.lp only near negative evidence).
 %
 % Output
 %   found(H, T)               H associates some detection with model truss T.
@@ -25,13 +27,14 @@
 #defined detection/3.
 #defined window/3.
 #defined reach/4.
+#defined ranged/2.
 
 found(H, T) :- assoc(H, _, T).
 missing(H, T) :- hypothesis(H, _), truss(T, _), not found(H, T).
 
-range_lo((H, T), W) :- missing(H, T), window(T, W, _).
+range_lo((H, T), W) :- ranged(H, T), missing(H, T), window(T, W, _).
 range_lo((H, T), Z + L) :-
-    missing(H, T), assoc(H, D, Tk), reach(Tk, T, L, _), detection(D, Z, _).
-range_hi((H, T), W) :- missing(H, T), window(T, _, W).
+    ranged(H, T), missing(H, T), assoc(H, D, Tk), reach(Tk, T, L, _), detection(D, Z, _).
+range_hi((H, T), W) :- ranged(H, T), missing(H, T), window(T, _, W).
 range_hi((H, T), Z + U) :-
-    missing(H, T), assoc(H, D, Tk), reach(Tk, T, _, U), detection(D, Z, _).
+    ranged(H, T), missing(H, T), assoc(H, D, Tk), reach(Tk, T, _, U), detection(D, Z, _).

@@ -28,6 +28,8 @@
 #include "geometry.lp".
 #include "matching.lp".
 
+ranged(H, T) :- hypothesis(H, _), truss(T, _).
+
 % T's window cut by the range each associated detection implies for T (matching.lp).
 predicted(H, T, Lo, Hi) :- missing(H, T), window(T, _, _),
     Lo = #max { V : range_lo((H, T), V) }, Hi = #min { V : range_hi((H, T), V) }.
