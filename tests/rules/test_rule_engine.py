@@ -148,3 +148,18 @@ def test_written_facts_read_back_the_same(tmp_path: Path) -> None:
 def test_parse_facts_rejects_anything_but_facts(text: str) -> None:
     with pytest.raises(RuleError, match="more than facts"):
         parse_facts(text)
+
+
+def test_a_solve_past_its_time_bound_stops_and_says_so(tmp_path: Path) -> None:
+    # 2^40 answer sets: enumerating them all would take far longer than the bound
+    rules = _rules(tmp_path, "{ p(1..40) }.\n#show p/1.")
+    result = solve([rules], [], timeout=0.2)
+    assert result.timed_out and not result.exhausted
+    assert result.stats.ground_seconds + result.stats.solve_seconds < 2.0
+    assert len(result.models) > 0  # what was found by then is kept, and marked as partial
+
+
+def test_a_solve_within_its_time_bound_is_exhausted(tmp_path: Path) -> None:
+    rules = _rules(tmp_path, "{ p(1..3) }.\n#show p/1.")
+    result = solve([rules], [], timeout=5.0)
+    assert not result.timed_out and result.exhausted and len(result.models) == 8
