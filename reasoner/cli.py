@@ -9,7 +9,11 @@
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
     hypograph experiment [--situations …] [--episodes N] [--jobs J] [--out DIR]
 
-User errors print one line on stderr and exit with status 1 (2 for bad arguments).
+User errors print one line on stderr (``hypograph: error: …``) and exit with status 1, or 2 for
+bad arguments; nothing prints a traceback (an unexpected exception is one line too, naming itself
+as a bug, with status 70; ``HYPOGRAPH_TRACEBACK=1`` shows where it came from). A command that
+only reads (``query``, ``dump``, ``report``) refuses a store folder that does not exist instead
+of creating an empty one, and ``query`` refuses ``SERVICE`` (federation) unless allowed.
 """
 
 from __future__ import annotations
@@ -18,9 +22,13 @@ import argparse
 import csv
 import io
 import json
+import os
+import re
 import sys
-from collections.abc import Sequence
+import urllib.parse
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import NoReturn
 
 import pyoxigraph as ox
 
@@ -31,11 +39,81 @@ from reasoner.validation import validate_file
 from reasoner.vocabulary import PLANT_BASE, PREFIXES, RUN_BASE, plant_base, plant_iri, prior_graph
 from reasoner.world_model import WorldModel, open_world_model
 
+IMAGE_WIDTHS = (16, 1280)
+"""The image widths ``--width`` accepts (pixels, inclusive): ``sim.camera.IMAGE_WIDTHS``, which
+the command line does not import (it loads the simulator only for its jobs)."""
 
-def _store_options(parser: argparse.ArgumentParser) -> None:
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, like every other error of hypograph."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"hypograph: error: {message} (see {self.prog} --help)\n")
+
+
+def _store_options(parser: argparse.ArgumentParser, *, creates: bool = True) -> None:
     where = parser.add_mutually_exclusive_group()
-    where.add_argument("--store", metavar="PATH", help="on-disk store folder (created if missing)")
-    where.add_argument("--endpoint", metavar="URL", help="SPARQL 1.1 endpoint, e.g. http://127.0.0.1:7878")
+    where.add_argument("--store", metavar="PATH",
+                       help="on-disk store folder (created if missing)" if creates else
+                       "on-disk store folder (must exist: this command only reads)")
+    where.add_argument("--endpoint", metavar="URL", type=_endpoint,
+                       help="SPARQL 1.1 endpoint, e.g. http://127.0.0.1:7878")
+
+
+# --- argument types: each check fails as "argument --X: <what is wrong>" -------------------
+
+
+def _natural(what: str) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if value < 0:
+            raise argparse.ArgumentTypeError(f"{value} is negative: {what}")
+        return value
+
+    return parse
+
+
+def _width(text: str) -> int:
+    low, high = IMAGE_WIDTHS
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number of pixels") from None
+    if not low <= value <= high:
+        raise argparse.ArgumentTypeError(f"{value}: an image is {low} to {high} pixels wide")
+    return value
+
+
+def _endpoint(text: str) -> str:
+    parts = urllib.parse.urlsplit(text)
+    if parts.scheme not in ("http", "https") or not parts.netloc or " " in text:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not an http(s) URL (e.g. http://127.0.0.1:7878)")
+    return text
+
+
+_IRI_UNSAFE = set("/#<> \"{}|\\^`")
+
+
+def _plant_name(text: str) -> str:
+    if not text or _IRI_UNSAFE & set(text) or not text.isprintable():
+        raise argparse.ArgumentTypeError(
+            f"plant name {text!r} is not usable in an IRI (no spaces or any of / # < > \" {{ }} "
+            "| \\ ^ `)")
+    return text
+
+
+def _iri(text: str) -> str:
+    try:
+        iri = ox.NamedNode(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an IRI: {error}") from None
+    if not urllib.parse.urlsplit(iri.value).scheme:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an absolute IRI")
+    return text
 
 
 def short_iri(value: str) -> str:
@@ -72,16 +150,80 @@ def format_rows(names: Sequence[str], rows: Sequence[Row], fmt: str, full: bool 
     return "\n".join([line, rule, *body, f"({len(rows)} row{'s' if len(rows) != 1 else ''})"])
 
 
-def _parse_binding(text: str) -> tuple[str, ox.NamedNode | ox.Literal]:
+def _binding(text: str) -> tuple[str, ox.NamedNode | ox.Literal]:
+    """``VAR=VALUE``: VALUE an ``<IRI>``, a bare ``http(s)://`` IRI, or else a literal."""
     if "=" not in text:
-        raise InputError(f"--bind {text!r}: expected VAR=VALUE (VALUE an <IRI> or a literal)")
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected VAR=VALUE (VALUE an <IRI> or a literal)")
     name, value = text.split("=", 1)
-    name = name.lstrip("?")
-    if value.startswith("<") and value.endswith(">"):
-        return name, ox.NamedNode(value[1:-1])
-    if value.startswith(("http://", "https://")):
-        return name, ox.NamedNode(value)
-    return name, ox.Literal(value)
+    name = name.removeprefix("?").removeprefix("$")
+    try:
+        ox.Variable(name)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: {name!r} is not a SPARQL variable name (expected VAR=VALUE)"
+            if name else f"{text!r}: no variable name before '=' (expected VAR=VALUE)") from None
+    iri = value[1:-1] if value.startswith("<") and value.endswith(">") else \
+        value if value.startswith(("http://", "https://")) else None
+    if iri is None:
+        return name, ox.Literal(value)
+    if not iri:
+        raise argparse.ArgumentTypeError(f"{text!r}: <> is an empty IRI")
+    try:
+        node = ox.NamedNode(iri)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: <{iri}> is not an IRI ({error})") from None
+    if not urllib.parse.urlsplit(iri).scheme:
+        raise argparse.ArgumentTypeError(f"{text!r}: <{iri}> is not an absolute IRI")
+    return name, node
+
+
+# The tokens of SPARQL that can hide the keyword SERVICE: IRIs, strings and comments (in this
+# order of precedence); words and variables; numbers, so that "1e" is not a word.
+_TOKENS = re.compile(r"""
+    (?P<iri> <[^<>"{}|^`\\\x00-\x20]*> )
+  | (?P<string> \"\"\"(?:[^"\\]|\\.|"(?!""))*\"\"\" | '''(?:[^'\\]|\\.|'(?!''))*'''
+              | "(?:[^"\\\n]|\\.)*" | '(?:[^'\\\n]|\\.)*' )
+  | (?P<comment> \#[^\n]* )
+  | (?P<variable> [?$]\w+ )
+  | (?P<number> \d[\w.]* )
+  | (?P<word> [^\W\d][\w.\-]*(?::[^\s{}()<>;,"']*)? | :[^\s{}()<>;,"']* )
+""", re.VERBOSE | re.DOTALL)
+
+
+def service_calls(query: str) -> list[tuple[int, str]]:
+    """The ``SERVICE`` clauses of ``query``: the line of each and what it calls.
+
+    The query text is split into SPARQL tokens, so ``SERVICE`` in a comment, a string, an IRI
+    or a name (``ex:service``, ``?service``) is not a call.
+
+    Example:
+        >>> service_calls('# SERVICE <x>\\nSELECT * { SERVICE SILENT <http://e/sparql> { ?s ?p ?o } }')
+        [(2, '<http://e/sparql>')]
+    """
+    tokens = [(m.lastgroup, m.group(), m.start()) for m in _TOKENS.finditer(query)]
+    code = [(kind, value, at) for kind, value, at in tokens if kind not in ("comment", "string")]
+    calls = []
+    for i, (kind, value, at) in enumerate(code):
+        if kind == "word" and value.upper() == "SERVICE":
+            rest = [v for _, v, _ in code[i + 1:i + 3]]
+            target = rest[1] if rest and rest[0].upper() == "SILENT" and len(rest) > 1 else \
+                rest[0] if rest else "?"
+            calls.append((query.count("\n", 0, at) + 1, target))
+    return calls
+
+
+def _read_store(args: argparse.Namespace) -> None:
+    """Refuse ``--store PATH`` of a command that only reads if there is no store at PATH."""
+    if args.store is None:
+        return
+    path = Path(args.store)
+    if not path.exists():
+        raise InputError(f"no store at {path} ({args.command} only reads: give the folder of an "
+                         "existing store, e.g. one written by hypograph load or run --store)")
+    if not path.is_dir():
+        raise InputError(f"{path} is a file, not a store folder")
 
 
 # --- commands --------------------------------------------------------------------------------
@@ -110,7 +252,18 @@ def cmd_query(args: argparse.Namespace) -> int:
     path = Path(args.file)
     if not path.is_file():
         raise InputError(f"{path}: no such query file")
-    text = path.read_text()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text file (a query is UTF-8 SPARQL)") from None
+    except OSError as error:
+        raise InputError(f"{path}: cannot read: {error.strerror or error}") from None
+    calls = service_calls(text)
+    if calls and not args.allow_service:
+        line, target = calls[0]
+        raise QueryError(f"{path}: line {line}: SERVICE {target} would send the query to another "
+                         "endpoint over HTTP; pass --allow-service to allow federation")
+    _read_store(args)
     with _open(args) as wm:
         if not args.store and not args.endpoint:
             for model in args.model or ["three_truss"]:
@@ -120,17 +273,21 @@ def cmd_query(args: argparse.Namespace) -> int:
             wm.require_plant(args.plant)
             inputs = {"plant": plant_iri(args.plant), "prior": prior_graph(args.plant)}
             substitutions.update({k: v for k, v in inputs.items() if f"?{k}" in text})
-        for binding in args.bind or []:
-            name, term = _parse_binding(binding)
+        for name, term in args.bind or []:
             substitutions[name] = term
         graphs = wm.graphs()
         default = [ox.NamedNode(g) for g in args.graph] if args.graph else graphs
+        failure = None
         try:
             names, rows = wm.run_query(
                 text, substitutions, default_graph=default, named_graphs=graphs
             )
         except QueryError as error:
-            raise QueryError(f"{path}: {error}") from None
+            failure = f"{path}: {error}"
+        except (OSError, RuntimeError, ValueError) as error:  # e.g. an allowed SERVICE failed
+            failure = f"{path}: query failed: {error}"
+        if failure is not None:  # raised here, so the failed query's results go first
+            raise QueryError(failure)
         print(format_rows(names, rows, args.format, args.full_iris))
     return 0
 
@@ -161,10 +318,23 @@ def cmd_load(args: argparse.Namespace) -> int:
 
 def cmd_dump(args: argparse.Namespace) -> int:
     fmt = {"trig": ox.RdfFormat.TRIG, "nquads": ox.RdfFormat.N_QUADS}[args.format]
+    output = Path(args.output) if args.output else None
+    if output is not None:
+        folder = output.parent
+        if not folder.is_dir():
+            raise InputError(f"cannot write {output}: no folder {folder} (create it first)")
+        if output.is_dir():
+            raise InputError(f"cannot write {output}: it is a folder (give a file name)")
+        if not os.access(folder, os.W_OK):
+            raise InputError(f"cannot write {output}: the folder {folder} is not writable")
+    _read_store(args)
     with _open(args) as wm:
         data = wm.dump(fmt)
-    if args.output:
-        Path(args.output).write_bytes(data)
+    if output is not None:
+        try:
+            output.write_bytes(data)
+        except OSError as error:
+            raise InputError(f"cannot write {output}: {error.strerror or error}") from None
     else:
         sys.stdout.write(data.decode())
     return 0
@@ -186,9 +356,7 @@ def cmd_sim(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    if args.store is not None and not Path(args.store).exists():
-        raise InputError(f"no store at {args.store} (report only reads: run an episode with "
-                         "--store first)")
+    _read_store(args)
     from sim import report
 
     return report.cmd_report(args)
@@ -221,7 +389,7 @@ def _positive_seconds(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="hypograph",
         description="Knowledge-driven active perception with multiple hypotheses in an RDF world model.",
     )
@@ -235,15 +403,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("query", help="run a SPARQL query file against a world model")
     p.add_argument("file", metavar="FILE.rq")
-    _store_options(p)
-    p.add_argument("--plant", help="bind ?plant (and ?prior) to this plant")
+    _store_options(p, creates=False)
+    p.add_argument("--plant", type=_plant_name, help="bind ?plant (and ?prior) to this plant")
     p.add_argument("--model", action="append", metavar="MODEL",
                    help="plant model to load into the in-memory store (default three_truss)")
-    p.add_argument("--bind", action="append", metavar="VAR=VALUE", help="bind another input")
-    p.add_argument("--graph", action="append", metavar="IRI",
+    p.add_argument("--bind", action="append", metavar="VAR=VALUE", type=_binding,
+                   help="bind another input: VALUE an <IRI> or a literal")
+    p.add_argument("--graph", action="append", metavar="IRI", type=_iri,
                    help="default graph (repeatable; default: the union of all named graphs)")
     p.add_argument("--format", choices=["table", "json", "csv"], default="table")
     p.add_argument("--full-iris", action="store_true", help="print IRIs unabbreviated")
+    p.add_argument("--allow-service", action="store_true",
+                   help="let SERVICE clauses call other endpoints over HTTP (federation; "
+                        "refused by default)")
     p.set_defaults(func=cmd_query)
 
     p = sub.add_parser("load", help="validate and load plant models or datasets into a store")
@@ -253,21 +425,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_load)
 
     p = sub.add_parser("dump", help="print the whole store with its named graphs")
-    _store_options(p)
+    _store_options(p, creates=False)
     p.add_argument("--format", choices=["trig", "nquads"], default="trig")
     p.add_argument("-o", "--output", metavar="FILE")
     p.set_defaults(func=cmd_dump)
 
     p = sub.add_parser("run", help="run one episode of the active-perception task")
     p.add_argument("--scenario", metavar="FILE", help="scenario TOML (default: situation 2.1)")
-    p.add_argument("--episode", type=int, default=0)
-    p.add_argument("--seed", type=int, help="override the scenario's seed")
+    p.add_argument("--episode", type=_natural("episodes are numbered from 0"), default=0,
+                   help="episode index (from 0; its seed is the scenario's seed + index)")
+    p.add_argument("--seed", type=_natural("a seed is a non-negative integer"),
+                   help="override the scenario's seed (a non-negative integer)")
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     _store_options(p)
     p.add_argument("--gui", action="store_true", help="show the pybullet GUI")
     p.add_argument("--save-images", metavar="DIR", help="save every camera image as PNG")
-    p.add_argument("--width", type=int, default=320, help="image width (height = 3/4)")
-    p.add_argument("--plant", help="plant name in the world model (default: the scenario's prior)")
+    p.add_argument("--width", type=_width, default=320,
+                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} "
+                        "(height = 3/4; default 320)")
+    p.add_argument("--plant", type=_plant_name,
+                   help="plant name in the world model (default: the scenario's prior)")
+    p.add_argument("--agent", metavar="IRI", type=_iri,
+                   help="the robot or agent that runs the task (default: the user on this host, "
+                        "<https://w3id.org/hypograph/agent/USER@HOST>); starting a task abandons "
+                        "the agent's unfinished tasks on the plant whose runs are gone")
     p.add_argument("--max-hypotheses", type=_positive_int, metavar="N",
                    help="at most N hypotheses per family; a family with more is incomplete and "
                         "the task ends undetermined (default: the world model's "
@@ -278,20 +459,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("report", help="print the report of a stored task, rebuilt from the world model")
-    _store_options(p)
-    p.add_argument("--task", metavar="IRI", help="the task (default: the newest in the store)")
+    _store_options(p, creates=False)
+    p.add_argument("--task", metavar="IRI", type=_iri,
+                   help="the task (default: the newest in the store)")
     p.add_argument("--json", action="store_true", help="print the JSON report, as run --json")
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("sim", help="run one skill alone on one episode of a scenario")
     p.add_argument("--scenario", metavar="FILE", required=True)
     p.add_argument("--skill", choices=["A", "B"], default="A")
-    p.add_argument("--episode", type=int, default=0)
-    p.add_argument("--seed", type=int)
+    p.add_argument("--episode", type=_natural("episodes are numbered from 0"), default=0)
+    p.add_argument("--seed", type=_natural("a seed is a non-negative integer"))
     p.add_argument("--json", action="store_true")
     p.add_argument("--gui", action="store_true")
     p.add_argument("--save-images", metavar="DIR")
-    p.add_argument("--width", type=int, default=320)
+    p.add_argument("--width", type=_width, default=320,
+                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (default 320)")
     p.add_argument("--truss", help="Skill B: the model truss to look for (default: the lowest)")
     p.set_defaults(func=cmd_sim)
 
@@ -301,7 +484,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--out", default="results", metavar="DIR")
     p.add_argument("--quick", action="store_true", help="3 episodes per situation, small images")
-    p.add_argument("--width", type=int, default=320)
+    p.add_argument("--width", type=_width, default=320,
+                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (default 320)")
     p.add_argument("--design-time-perception", action="store_true",
                    help="perception as configured at design time (the paper's): do not split "
                         "clusters by the model's tomatoes per truss")
@@ -324,6 +508,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except Exception as error:  # a bug: still one line, and the traceback on request
+        if os.environ.get("HYPOGRAPH_TRACEBACK"):
+            raise
+        print(f"hypograph: error: internal error (a bug, please report it): "
+              f"{type(error).__name__}: {error} (set HYPOGRAPH_TRACEBACK=1 to see where)",
+              file=sys.stderr)
+        return 70
 
 
 if __name__ == "__main__":

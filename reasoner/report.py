@@ -50,7 +50,9 @@ def task_report(wm: WorldModel, task: NamedNode) -> Report:
 
     ``hypotheses`` are those of the newest family plus every hypothesis refuted on the way
     (earlier families that new detections superseded stay in the store, state ``superseded``);
-    ``detections`` leave out re-observations of an earlier detection.
+    ``detections`` leave out re-observations of an earlier detection. A task whose run
+    stopped before it finished has status ``abandoned`` and an ``abandoned`` entry: when, by
+    which agent, why, and ``by_task``, the task whose start found it unfinished.
     """
     (info,) = wm.tasks(task)
     executions = wm.executions(task)
@@ -79,9 +81,18 @@ def task_report(wm: WorldModel, task: NamedNode) -> Report:
         conclusion = {"hypothesis": hypothesis.value,
                       "trusses": {t.value: positions[d.value] for t, d in sorted(
                           anchors.items(), key=lambda kv: kv[0].value)}}
+    status = "done" if concluded is not None else info.status
+    extra: Report = {}
+    if status == "abandoned":
+        abandoned = wm.abandonment(task)
+        if abandoned is not None:
+            extra["abandoned"] = {"at": abandoned.at, "by": abandoned.by.value,
+                                  "reason": abandoned.reason,
+                                  "by_task": None if abandoned.ender is None
+                                  else abandoned.ender.value}
     return {
         "plant": info.plant, "task": task.value, "label": info.label,
-        "status": "done" if concluded is not None else info.status,
+        "status": status, **extra,
         "viewpoints": sum(e.reached for e in executions),
         "skills": skills,
         "detections": [{"id": d.iri.value, "position": positions[d.iri.value],
@@ -127,6 +138,11 @@ def format_body(report: Report) -> list[str]:
         lines.append(f"conclusion: {short(report['conclusion']['hypothesis'])}: {trusses}")
     else:
         lines.append(f"conclusion: none (status {report['status']})")
+    if "abandoned" in report:
+        a = report["abandoned"]
+        start = f", when task {a['by_task']} started" if a["by_task"] else ""
+        lines.append(f"abandoned: {a['reason'] or 'its run stopped before it finished'}; "
+                     f"recorded at {a['at']} by {a['by']}{start}")
     return lines
 
 

@@ -41,6 +41,7 @@ HG = Namespace(
     Task concerns Hypothesis HypothesisFamily inFamily Association detection object Outlier
     Prediction Refutation refutes evidence Conclusion confirms anchoredAt
     Decision ruleFile derivedAtom query status
+    Abandonment abandonedBy process reason
     incomplete ReasoningBounds maxHypotheses solveTimeout
     scenario episode seed""",
 )
@@ -56,7 +57,8 @@ SOSA = Namespace(
 PROV = Namespace(
     "http://www.w3.org/ns/prov#",
     """Entity Activity wasDerivedFrom wasGeneratedBy wasInvalidatedBy wasRevisionOf
-    wasInformedBy used startedAtTime endedAtTime""",
+    wasInformedBy used startedAtTime endedAtTime Agent wasAssociatedWith End qualifiedEnd
+    atTime hadActivity""",
 )
 RDF_TYPE = NamedNode("http://www.w3.org/1999/02/22-rdf-syntax-ns#type")
 RDFS_LABEL = NamedNode("http://www.w3.org/2000/01/rdf-schema#label")
@@ -83,6 +85,7 @@ PLANT_BASE = _ROOT + "plant/"            # + "<plant>/" is the base IRI of a pla
 ROBOT_FRAME = NamedNode(_ROOT + "robot/base")
 CAMERA = NamedNode(_ROOT + "robot/camera")
 RUN_BASE = _ROOT + "run/"                # tasks, executions, detections, hypotheses
+AGENT_BASE = _ROOT + "agent/"            # + "USER@HOST": who runs tasks, by default
 
 # --- named graphs --------------------------------------------------------------------------
 _GRAPH = _ROOT + "graph/"

@@ -13,11 +13,16 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-import pybullet as p
 
+from reasoner.errors import InputError
+from sim.bullet import p
 from skills.types import Intrinsics
 
 FloatArray = npt.NDArray[np.float64]
+
+IMAGE_WIDTHS = (16, 1280)
+"""The image widths (pixels) the camera renders, inclusive: below, nothing can be detected;
+above, pybullet's CPU renderer takes minutes per image (and a negative size aborts it)."""
 
 
 @dataclass(frozen=True)
@@ -44,6 +49,12 @@ class CameraModel:
     depth_noise: tuple[float, float] = (0.0015, 0.004)
     dropout: float = 0.01
     color_noise: float = 3.0
+
+    def __post_init__(self) -> None:
+        low, high = IMAGE_WIDTHS
+        if not (low <= self.width <= high and 1 <= self.height <= high):
+            raise InputError(f"image size {self.width}x{self.height}: the width must be "
+                             f"{low} to {high} pixels (the height at most {high})")
 
     def intrinsics(self) -> Intrinsics:
         """The pinhole intrinsics of the rendered images (pixel centres at integers)."""

@@ -4,7 +4,9 @@ The shipped scenarios run with their numbers of tests (60, then 20 each) across 
 processes. Every episode's report is appended to ``episodes.jsonl`` as it finishes, so an
 interrupted run resumes where it stopped and every figure can be recomputed from that file. The
 Skill-A-only rows come from the same episodes (the state after the first region scan). A failed
-episode is recorded with its error and counted, never dropped.
+episode is recorded with its error and counted apart, never dropped: its row's figures pool the
+episodes that ran (none: "—"), the table says how many failed and why, and ``hypograph
+experiment`` exits non-zero when every episode failed.
 """
 
 from __future__ import annotations
@@ -72,14 +74,21 @@ class Row:
     viewpoints_std: float
     outcomes: dict[str, int]
     seconds_mean: float
+    errors: tuple[str, ...] = ()
+    """``situation#episode: error`` of each failed episode."""
 
 
-def _ratio(num: int, den: int) -> float:
+def _ratio(num: int, den: int, episodes: int) -> float:
+    """A percentage pooled over ``episodes`` that ran: NaN if none did (nothing to say), 100 if
+    they ran and the denominator is 0 (no detection, so no wrong one)."""
+    if not episodes:
+        return math.nan
     return 100.0 * num / den if den else 100.0
 
 
 def summarise(situation: str, reports: Sequence[Report]) -> Row:
-    """Pool the detections of all episodes (as the paper's percentages do) into one row."""
+    """Pool the detections of the episodes that ran (as the paper's percentages do) into one
+    row; failed episodes are counted apart (``failed``, ``outcomes["error"]``)."""
     ok = [r for r in reports if "error" not in r]
     a = [r["after_skill_a"] for r in ok]
     ab = [r["evaluation"] for r in ok]
@@ -91,12 +100,17 @@ def summarise(situation: str, reports: Sequence[Report]) -> Row:
         outcomes["error" if "error" in r else r["evaluation"]["outcome"]] += 1
     return Row(
         situation=situation, tests=len(reports), failed=len(reports) - len(ok),
-        precision_a=_ratio(sum(x["correct_detections"] for x in a), sum(x["detections"] for x in a)),
-        precision_ab=_ratio(sum(x["correct_detections"] for x in ab), sum(x["detections"] for x in ab)),
-        recall_a=_ratio(sum(x["detected_trusses"] for x in a), sum(x["trusses"] for x in a)),
-        recall_ab=_ratio(sum(x["detected_trusses"] for x in ab), sum(x["trusses"] for x in ab)),
-        viewpoints_mean=mean, viewpoints_std=std, outcomes=outcomes,
+        precision_a=_ratio(sum(x["correct_detections"] for x in a), sum(x["detections"] for x in a),
+                           len(ok)),
+        precision_ab=_ratio(sum(x["correct_detections"] for x in ab),
+                            sum(x["detections"] for x in ab), len(ok)),
+        recall_a=_ratio(sum(x["detected_trusses"] for x in a), sum(x["trusses"] for x in a),
+                        len(ok)),
+        recall_ab=_ratio(sum(x["detected_trusses"] for x in ab), sum(x["trusses"] for x in ab),
+                         len(ok)),
+        viewpoints_mean=mean, viewpoints_std=std if views else math.nan, outcomes=outcomes,
         seconds_mean=sum(r["seconds"]["total"] for r in ok) / len(ok) if ok else math.nan,
+        errors=tuple(f"{situation}#{r['episode']}: {r['error']}" for r in reports if "error" in r),
     )
 
 
@@ -105,7 +119,7 @@ def _fmt(value: float, digits: int = 0) -> str:
 
 
 def table_markdown(rows: Sequence[Row]) -> str:
-    """Table I, ours beside the paper's (in brackets)."""
+    """Table I, ours beside the paper's (in brackets), with a note on failed episodes."""
     paper = paper_rows()
     header = ["", *[r.situation for r in rows]]
 
@@ -130,9 +144,19 @@ def table_markdown(rows: Sequence[Row]) -> str:
            line("std", [with_paper(r, r.viewpoints_std, "viewpoints_std", 1) for r in rows]),
            line("**Outcome** true", [str(r.outcomes["true"]) for r in rows]),
            line("undetermined", [str(r.outcomes["undetermined"]) for r in rows]),
-           line("false", [str(r.outcomes["false"] + r.outcomes["error"]) for r in rows])]
-    return "\n".join(out) + "\n\nOurs first, the paper's Table I in brackets (percentages; " \
-        "situation 4 is qualitative in the paper).\n"
+           line("false", [str(r.outcomes["false"]) for r in rows])]
+    failed = [e for r in rows for e in r.errors]
+    if failed:
+        out.append(line("error (failed to run)", [str(r.outcomes["error"]) for r in rows]))
+    note = "\n\nOurs first, the paper's Table I in brackets (percentages; situation 4 is " \
+        "qualitative in the paper).\n"
+    if failed:
+        tests = sum(r.tests for r in rows)
+        note += (f"\n**{len(failed)} of {tests} episodes failed to run**: they are counted apart "
+                 "(\"failed\", outcome \"error\") and left out of the percentages and viewpoints"
+                 + (", so there is no figure (—)" if len(failed) == tests else "")
+                 + f". First: {failed[0]} (all in episodes.jsonl).\n")
+    return "\n".join(out) + note
 
 
 def write_outputs(out: Path, rows: Sequence[Row]) -> None:
@@ -264,4 +288,12 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     print(table_markdown(rows))
     print(f"wrote {args.out}/episodes.jsonl, table1.md, table1.csv, outcomes.csv, outcomes.png, "
           f"viewpoints.png in {time.perf_counter() - start:.0f} s")
+    failed, tests = [e for r in rows for e in r.errors], sum(r.tests for r in rows)
+    if failed and len(failed) == tests:
+        print(f"hypograph: error: every episode failed ({tests} of {tests}), so the table has no "
+              f"figures (first: {failed[0]})", file=sys.stderr)
+        return 1
+    if failed:
+        print(f"hypograph: warning: {len(failed)} of {tests} episodes failed and are left out of "
+              f"the figures (first: {failed[0]})", file=sys.stderr)
     return 0

@@ -20,8 +20,8 @@ from types import TracebackType
 
 import numpy as np
 import numpy.typing as npt
-import pybullet as p
 
+from sim.bullet import p
 from sim.camera import CameraModel
 from sim.episode import Episode
 from sim.kinematics import axis_angle_matrix

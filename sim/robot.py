@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
-import pybullet as p
 import pybullet_data
 
+from sim.bullet import p
 from sim.kinematics import SerialChain, rotation_angle
 from skills.types import MoveResult, Vec3
 

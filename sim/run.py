@@ -10,7 +10,9 @@ own graph, the ground truth; then the query machine runs the skills through the 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
 import sys
 import time
 from collections.abc import Callable, Mapping
@@ -18,7 +20,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from reasoner.errors import InputError
+from pyoxigraph import NamedNode
+
+from reasoner.errors import HypographError, InputError
 from reasoner.query_machine import QueryMachine
 from reasoner.report import Report
 from reasoner.rig_skills import RigSkills
@@ -52,6 +56,10 @@ def setup_episode(
     store: str | None = None, endpoint: str | None = None, plant: str | None = None,
 ) -> EpisodeSetup:
     """Load the scenario, sample the episode, and prepare the world model for it."""
+    if episode < 0:
+        raise InputError(f"episode {episode}: an episode is numbered from 0")
+    if seed is not None and seed < 0:
+        raise InputError(f"seed {seed}: a seed is a non-negative integer")
     scenario = load_scenario(find_scenario(scenario_file))
     sampled = scenario.episode(episode, seed)
     wm = open_world_model(store=store, endpoint=endpoint)
@@ -68,27 +76,36 @@ def run_episode(
     gui: bool = False, width: int = 320, save_images: str | None = None,
     on_step: Callable[[str], None] | None = None, split_merged: bool = True,
     max_hypotheses: int | None = None, solve_timeout: float | None = None,
+    owner: NamedNode | None = None,
 ) -> Report:
     """Run one episode and return its report (the JSON object of ``run --json``, plus extras).
 
     ``split_merged=False`` runs the perception as configured at design time (the paper's),
     without splitting clusters that hold more tomatoes than the model's trusses carry.
+    ``owner`` is the agent the task is run by (the user on this host by default). A run that
+    fails after its task started records the task as abandoned, with the error.
     """
     start = time.perf_counter()
+    camera = CameraModel(width=width, height=width * 3 // 4)
+    images = None if save_images is None else image_folder(save_images)
     setup = setup_episode(scenario_file, episode, seed, store=store, endpoint=endpoint,
                           plant=plant)
-    camera = CameraModel(width=width, height=width * 3 // 4)
     with setup.wm as wm, Rig(setup.episode, RigConfig(camera=camera, gui=gui)) as rig:
-        skills = RigSkills(rig, keep_images=save_images is not None, split_merged=split_merged)
-        task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}")
-        # the ground truth, in its own graph, so the stored episode can be scored afterwards
-        sampled = setup.episode
-        wm.insert(ground_truth_quads(task, setup.plant, (sampled.scenario, sampled.index,
-                                                         sampled.seed), sampled.ground_truth()))
-        machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step,
-                               max_hypotheses=max_hypotheses, solve_timeout=solve_timeout)
-        result = machine.run(task)
-        report = build_report(wm, task)
+        skills = RigSkills(rig, keep_images=images is not None, split_merged=split_merged)
+        task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}",
+                             owner=owner)
+        try:
+            # the ground truth, in its own graph, so the stored episode can be scored afterwards
+            sampled = setup.episode
+            wm.insert(ground_truth_quads(task, setup.plant, (sampled.scenario, sampled.index,
+                                                             sampled.seed), sampled.ground_truth()))
+            machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step,
+                                   max_hypotheses=max_hypotheses, solve_timeout=solve_timeout)
+            result = machine.run(task)
+            report = build_report(wm, task)
+        except BaseException as error:
+            _abandon(wm, task, error, owner)
+            raise
         report["seconds"] = {
             "total": round(time.perf_counter() - start, 3),
             "skills": round(skills.seconds, 3),
@@ -98,9 +115,35 @@ def run_episode(
             "rules": round(result.timing.rules, 4),
             "association": round(result.timing.association, 4),
         }
-        if save_images:
-            report["images"] = _save_images(Path(save_images), skills.images)
+        if images is not None:
+            report["images"] = _save_images(images, skills.images)
     return report
+
+
+def _abandon(wm: WorldModel, task: NamedNode, error: BaseException,
+             owner: NamedNode | None) -> None:
+    """Record ``task`` as abandoned because ``error`` stopped its run (if the store lets us)."""
+    reason = "interrupted" if isinstance(error, KeyboardInterrupt) \
+        else f"{type(error).__name__}: {error}"
+    # if the store itself failed, the owner's next start abandons the task
+    with contextlib.suppress(HypographError):
+        wm.abandon(task, f"its run stopped: {reason}", owner=owner)
+
+
+def image_folder(path: str | Path) -> Path:
+    """The folder to save camera images in, created now, so a bad path fails before the run.
+
+    Raises:
+        InputError: if the folder cannot be created or written to.
+    """
+    folder = Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise InputError(f"cannot save images to {folder}: {error.strerror or error}") from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise InputError(f"cannot save images to {folder}: the folder is not writable")
+    return folder
 
 
 def _save_images(folder: Path, images: list[tuple[str, RGBDImage]]) -> list[str]:
@@ -109,13 +152,15 @@ def _save_images(folder: Path, images: list[tuple[str, RGBDImage]]) -> list[str]
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    folder.mkdir(parents=True, exist_ok=True)
     written = []
-    for name, image in images:
-        path = folder / f"{name}_rgb.png"
-        plt.imsave(path, image.rgb)
-        plt.imsave(folder / f"{name}_depth.png", image.depth, cmap="viridis")
-        written.append(str(path))
+    try:
+        for name, image in images:
+            path = folder / f"{name}_rgb.png"
+            plt.imsave(path, image.rgb)
+            plt.imsave(folder / f"{name}_depth.png", image.depth, cmap="viridis")
+            written.append(str(path))
+    except OSError as error:
+        raise InputError(f"cannot save images to {folder}: {error.strerror or error}") from None
     return written
 
 
@@ -127,6 +172,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         save_images=args.save_images,
         max_hypotheses=args.max_hypotheses, solve_timeout=args.solve_timeout,
         on_step=None if args.json else (lambda line: print(f"… {line}", file=sys.stderr)),
+        owner=NamedNode(args.agent) if args.agent else None,
     )
     print(json.dumps(report, indent=2) if args.json else format_report(report))
     return 0
@@ -134,10 +180,11 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_sim(args: argparse.Namespace) -> int:
     """``hypograph sim``: one skill alone on one episode, detections beside the ground truth."""
-    setup = setup_episode(args.scenario, args.episode, args.seed)
     camera = CameraModel(width=args.width, height=args.width * 3 // 4)
+    images = None if args.save_images is None else image_folder(args.save_images)
+    setup = setup_episode(args.scenario, args.episode, args.seed)
     with setup.wm as wm, Rig(setup.episode, RigConfig(camera=camera, gui=args.gui)) as rig:
-        skills = RigSkills(rig, keep_images=args.save_images is not None)
+        skills = RigSkills(rig, keep_images=images is not None)
         by_capability = {s.capability: s for s in wm.skills()}
         if args.skill == "A":
             request = scan_request(wm, setup.plant, by_capability["RegionScan"])
@@ -165,8 +212,8 @@ def cmd_sim(args: argparse.Namespace) -> int:
             "ground_truth": [{"truss": n, "position": [round(c, 4) for c in p]} for n, p in truth],
             "evaluation": {"precision": round(score.precision, 4), "recall": round(score.recall, 4)},
         }
-        if args.save_images:
-            out["images"] = _save_images(Path(args.save_images), skills.images)
+        if images is not None:
+            out["images"] = _save_images(images, skills.images)
     if args.json:
         print(json.dumps(out, indent=2))
     else:

@@ -61,6 +61,9 @@ def load_scenario(path: str | Path, *, check_prior: bool = True) -> Scenario:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise ScenarioError(f"{path}: cannot read scenario file: {error.strerror}") from error
+    except UnicodeDecodeError as error:
+        raise ScenarioError(f"{path}: not a text file (a scenario is UTF-8 TOML): byte "
+                            f"{error.start} is {error.object[error.start]:#04x}") from error
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:

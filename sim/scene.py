@@ -10,8 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import pybullet as p
-
+from sim.bullet import p
 from sim.episode import Episode, LeafInstance
 
 STEM_COLOR = (0.36, 0.42, 0.18, 1.0)

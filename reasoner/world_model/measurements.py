@@ -5,13 +5,23 @@ execution's IRI (SOSA observations with PROV provenance); a task (one episode ab
 is a node in the hypothesis index graph (``HYPOTHESIS_INDEX_GRAPH``). :class:`Measurements`
 writes both, append-only, and reads a task's measurement graphs only (found first by
 ``select_task_graphs``), so its reads stay fast however many tasks the store holds.
+
+A task has an owner (a ``prov:Agent``: a robot, or by default the user on this host) and the
+process that runs it. A run that is killed leaves its task unfinished; the owner's next start of
+a task on the same plant ends it with an ``hg:Abandonment`` (when, by whom, which start), so the
+task reads as ``abandoned`` instead of ``running`` for ever.
 """
 
 from __future__ import annotations
 
+import getpass
 import math
+import os
+import socket
+import urllib.parse
 import uuid
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from pyoxigraph import Literal, NamedNode, Quad
 
@@ -19,6 +29,7 @@ from reasoner.errors import MeasurementError
 from reasoner.records import Detection, ExecutionInfo, ExecutionRecord, LookedRegion, TaskInfo
 from reasoner.store import Row
 from reasoner.vocabulary import (
+    AGENT_BASE,
     CAMERA,
     HG,
     HYPOTHESIS_INDEX_GRAPH,
@@ -44,8 +55,55 @@ from reasoner.world_model.terms import (
 )
 
 
-def task_quads(task: NamedNode, plant: str, description: str, started: Literal) -> list[Quad]:
-    """The index entry of a task about ``plant``, started at ``started``."""
+def default_owner() -> NamedNode:
+    """The owner of the tasks this process starts unless told otherwise: the user on this host
+    (``agent/USER@HOST``), so one user's runs on one host abandon each other's leftovers only."""
+    try:
+        user = getpass.getuser()
+    except (KeyError, OSError):  # no name for the user id (e.g. in a container)
+        user = f"uid{os.getuid()}"
+    name = urllib.parse.quote(f"{user}@{socket.gethostname()}", safe="@")
+    return NamedNode(AGENT_BASE + name)
+
+
+def this_process() -> str:
+    """This process, as ``hg:process`` records it: ``PID@HOST``."""
+    return f"{os.getpid()}@{socket.gethostname()}"
+
+
+def process_alive(process: str) -> bool:
+    """Whether ``process`` (``PID@HOST``) is another process, still alive, on this host.
+
+    A process on another host cannot be checked, and counts as gone: its owner, who starts a new
+    task, says it is. This process counts as gone too: it starts one task after another.
+    """
+    pid, _, host = process.partition("@")
+    if host != socket.gethostname() or not pid.isdigit() or int(pid) == os.getpid():
+        return False
+    try:
+        os.kill(int(pid), 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # alive, but another user's
+        return True
+    return True
+
+
+@dataclass(frozen=True)
+class Abandonment:
+    """How a task that never finished was ended: when, by which agent, why (if said), and by
+    which task's start (None if its own run recorded the failure)."""
+
+    at: str
+    by: NamedNode
+    reason: str
+    ender: NamedNode | None
+
+
+def task_quads(task: NamedNode, plant: str, description: str, started: Literal, *,
+               owner: NamedNode | None = None, process: str | None = None) -> list[Quad]:
+    """The index entry of a task about ``plant``, started at ``started`` by ``owner`` (an agent)
+    in ``process`` (``PID@HOST``)."""
     g = HYPOTHESIS_INDEX_GRAPH
     quads = [
         Quad(task, RDF_TYPE, HG.Task, g), Quad(task, HG.concerns, plant_iri(plant), g),
@@ -53,6 +111,26 @@ def task_quads(task: NamedNode, plant: str, description: str, started: Literal) 
     ]
     if description:
         quads.append(Quad(task, RDFS_LABEL, Literal(description), g))
+    if owner is not None:
+        quads += [Quad(task, PROV.wasAssociatedWith, owner, g), Quad(owner, RDF_TYPE, PROV.Agent, g)]
+    if process is not None:
+        quads.append(Quad(task, HG.process, Literal(process), g))
+    return quads
+
+
+def abandonment_quads(task: NamedNode, abandonment: NamedNode, at: Literal, by: NamedNode, *,
+                      ender: NamedNode | None = None, reason: str = "") -> list[Quad]:
+    """The end of unfinished ``task``: abandoned at ``at`` by agent ``by`` (new triples only)."""
+    g = HYPOTHESIS_INDEX_GRAPH
+    quads = [
+        Quad(task, PROV.qualifiedEnd, abandonment, g),
+        Quad(abandonment, RDF_TYPE, HG.Abandonment, g), Quad(abandonment, RDF_TYPE, PROV.End, g),
+        Quad(abandonment, PROV.atTime, at, g), Quad(abandonment, HG.abandonedBy, by, g),
+    ]
+    if ender is not None:
+        quads.append(Quad(abandonment, PROV.hadActivity, ender, g))
+    if reason:
+        quads.append(Quad(abandonment, HG.reason, Literal(reason), g))
     return quads
 
 
@@ -167,21 +245,63 @@ class Measurements(PriorGraphs):
 
     max_extent: float = 10.0
 
-    def start_task(self, plant: str, description: str = "") -> NamedNode:
-        """Start a task (episode) about ``plant``: a fresh IRI in the hypothesis index graph."""
+    def start_task(self, plant: str, description: str = "", *,
+                   owner: NamedNode | None = None) -> NamedNode:
+        """Start a task (episode) about ``plant``: a fresh IRI in the hypothesis index graph.
+
+        The owner's earlier tasks on ``plant`` that never finished, and whose process is gone,
+        are abandoned in the same write (see :meth:`unfinished_tasks`).
+
+        Args:
+            owner: the agent (robot) that runs the task; :func:`default_owner` if None.
+        """
         self.require_plant(plant)
+        owner = owner or default_owner()
         task = NamedNode(f"{RUN_BASE}{uuid.uuid4().hex[:16]}")
-        self._write(task_quads(task, plant, description, now()))
+        started = now()
+        quads = task_quads(task, plant, description, started, owner=owner,
+                           process=this_process())
+        for earlier in self.unfinished_tasks(plant, owner):
+            abandonment, _ = self._mint(task, "abandonment")
+            quads += abandonment_quads(earlier, abandonment, started, owner, ender=task,
+                                       reason="its run stopped before it finished")
+        self._write(quads)
         return task
 
+    def unfinished_tasks(self, plant: str, owner: NamedNode) -> list[NamedNode]:
+        """The tasks of ``owner`` on ``plant`` that no decision finished and no abandonment
+        ended, leaving out those whose process is still alive on this host."""
+        rows = self.select("select_unfinished_tasks", {"plant": plant_iri(plant), "owner": owner},
+                           default_graph=[HYPOTHESIS_INDEX_GRAPH])
+        return [node(r, "task") for r in rows
+                if not ("process" in r and process_alive(text(r, "process")))]
+
+    def abandon(self, task: NamedNode, reason: str, *, owner: NamedNode | None = None) -> None:
+        """End ``task``, which its run cannot finish (e.g. an error stopped it), as abandoned
+        by ``owner`` (:func:`default_owner` if None) now, for ``reason``."""
+        abandonment, _ = self._mint(task, "abandonment")
+        self._write(abandonment_quads(task, abandonment, now(), owner or default_owner(),
+                                      reason=reason))
+
+    def abandonment(self, task: NamedNode) -> Abandonment | None:
+        """How ``task`` was abandoned, or None if it was not."""
+        rows = self.select("select_abandonment", {"task": task},
+                           default_graph=[HYPOTHESIS_INDEX_GRAPH])
+        if not rows:
+            return None
+        r = rows[0]
+        return Abandonment(text(r, "at"), node(r, "by"),
+                           text(r, "reason") if "reason" in r else "", optional_node(r, "ender"))
+
     def tasks(self, task: NamedNode | None = None) -> list[TaskInfo]:
-        """The tasks in the world model, oldest first (or just ``task``), and how each stands."""
+        """The tasks in the world model, oldest first (or just ``task``), and how each stands:
+        running, done, undetermined, or abandoned (its run stopped before it finished)."""
         rows = self.select("select_tasks", None if task is None else {"task": task},
                            default_graph=[HYPOTHESIS_INDEX_GRAPH])
         names = {plant_iri(name).value: name for name in self.plants()}
         return [TaskInfo(node(r, "task"), names.get(node(r, "plant").value, node(r, "plant").value),
                          text(r, "label") if "label" in r else "", text(r, "started"),
-                         text(r, "status") if "status" in r else "running")
+                         text(r, "status"))
                 for r in rows]
 
     def write_execution(
