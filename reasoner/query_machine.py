@@ -265,6 +265,8 @@ class QueryMachine:
                 return outcome
             self._execute(task, self._next_request(d))
         _log.warning("the task stopped after %d decisions (max_decisions)", self.max_decisions)
+        self.wm.write_decision(task, rule_files=[], atoms=["undetermined(decision_bound)"],
+                               queries=[], status="undetermined")
         outcome.status, outcome.reason = "undetermined", "the decision bound was reached"
         return outcome
 
