@@ -82,8 +82,9 @@ from reasoner.records import (
 )
 from reasoner.resources import plant_model_path
 from reasoner.validation import require_valid_plant
-from reasoner.vocabulary import plant_base, prior_graph
+from reasoner.vocabulary import plant_base
 from reasoner.world_model import WorldModel
+from reasoner.world_model.prior import model_quads
 
 MODEL = "three_truss"
 FULL_SIZES = (1, 100, 1_000, 10_000)
@@ -175,13 +176,12 @@ def template_quads() -> list[ox.Quad]:
 
 
 def rebase(quads: Iterable[ox.Quad], plant: str) -> list[ox.Quad]:
-    """The template's quads re-based onto plant ``plant``, in its prior graph.
+    """The template's quads re-based onto plant ``plant``, in its model graph (and its link).
 
     This is what ``WorldModel.load_plant`` would load (relative IRIs resolve against the plant's
     base IRI), without validating the same model file again for every plant.
     """
     old, new = plant_base(TEMPLATE), plant_base(plant)
-    graph = prior_graph(plant)
     memo: dict[Any, Any] = {}
 
     def term(t: Any) -> Any:
@@ -196,7 +196,8 @@ def rebase(quads: Iterable[ox.Quad], plant: str) -> list[ox.Quad]:
         memo[t] = mapped
         return mapped
 
-    return [ox.Quad(term(q.subject), q.predicate, term(q.object), graph) for q in quads]
+    rebased = [ox.Quad(term(q.subject), q.predicate, term(q.object)) for q in quads]
+    return model_quads(plant, rebased, f"{MODEL}.ttl")[1]
 
 
 @dataclass

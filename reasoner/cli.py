@@ -36,8 +36,9 @@ from reasoner.errors import HypographError, InputError, QueryError, SkillError
 from reasoner.resources import plant_model_path
 from reasoner.store import Row
 from reasoner.validation import validate_file
-from reasoner.vocabulary import PLANT_BASE, PREFIXES, RUN_BASE, plant_base, plant_iri, prior_graph
+from reasoner.vocabulary import PLANT_BASE, PREFIXES, RUN_BASE, plant_base, plant_iri
 from reasoner.world_model import WorldModel, open_world_model
+from reasoner.world_model.prior import PlantLoad
 
 IMAGE_WIDTHS = (16, 1280)
 """The image widths ``--width`` accepts (pixels, inclusive): ``sim.camera.IMAGE_WIDTHS``, which
@@ -232,7 +233,7 @@ def _read_store(args: argparse.Namespace) -> None:
 def cmd_validate(args: argparse.Namespace) -> int:
     invalid = 0
     for path in args.files:
-        base = args.base or plant_base(Path(path).stem)
+        base = args.base or plant_base(args.plant or Path(path).stem)
         report = validate_file(Path(path), base_iri=base, owl=not args.no_owl)
         if report.valid:
             print(f"{path}: valid ({', '.join(report.checks)})")
@@ -271,7 +272,7 @@ def cmd_query(args: argparse.Namespace) -> int:
         substitutions: dict[str, ox.NamedNode | ox.Literal] = {}
         if args.plant:
             wm.require_plant(args.plant)
-            inputs = {"plant": plant_iri(args.plant), "prior": prior_graph(args.plant)}
+            inputs = {"plant": plant_iri(args.plant), "prior": wm.prior_graph(args.plant)}
             substitutions.update({k: v for k, v in inputs.items() if f"?{k}" in text})
         for name, term in args.bind or []:
             substitutions[name] = term
@@ -295,24 +296,38 @@ def cmd_query(args: argparse.Namespace) -> int:
 def cmd_load(args: argparse.Namespace) -> int:
     if not args.store and not args.endpoint:
         raise InputError("load needs --store PATH or --endpoint URL (an in-memory load would be lost)")
+    if args.plant and len(args.files) != 1:
+        raise InputError("--plant names the plant of one model file: load the files one by one")
     with _open(args) as wm:
         quads: list[ox.Quad] = []
-        loaded = []
+        lines: list[str] = []
+        plants: dict[str, PlantLoad] = {}
+        linked: set[str] = set()  # plants whose hg:model links this load writes
         for file in args.files:
             path = Path(file)
             if path.suffix == ".ttl":
-                name, plant_quads = wm.plant_quads(plant_model_path(path),
-                                                   args.plant if len(args.files) == 1 else None)
-                quads += plant_quads
-                loaded.append(f"plant {name!r} from {path}"
-                              + ("" if plant_quads else " (already loaded, kept)"))
+                load = wm.plant_load(plant_model_path(path), args.plant)
+                earlier = plants.setdefault(load.name, load)
+                if earlier.model.graph != load.model.graph:
+                    raise InputError(f"plant {load.name!r} would get two models, "
+                                     f"{earlier.describe()} and {load.describe()}: "
+                                     "load them under names of their own (--plant NAME)")
+                if earlier is not load:
+                    continue
+                quads += load.quads
+                linked |= set() if load.already_loaded else {load.name}
+                lines.append(f"{load.name}: already loaded from the same model, nothing to do"
+                             if load.already_loaded else f"loaded plant {load.name!r} from {path}")
             else:
                 dataset = wm.dataset_quads(path)
+                linked |= wm.check_plant_links(dataset)
                 quads += dataset
-                loaded.append(f"{len(dataset)} quads from {path}")
+                lines.append(f"loaded {len(dataset)} quads from {path}")
         wm.insert(quads)
-        for line in loaded:
-            print(f"loaded {line}")
+        for name in sorted(linked):
+            wm.prior_graph(name)  # another load under the same name may have raced this one
+        for line in lines:
+            print(line)
     return 0
 
 
@@ -395,10 +410,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("validate", help="check Turtle files: syntax, SHACL shapes, OWL consistency")
+    p = sub.add_parser("validate", help="check plant models: syntax, SHACL shapes, coherence, OWL "
+                                        "consistency")
     p.add_argument("files", nargs="+", metavar="FILE.ttl")
     p.add_argument("--no-owl", action="store_true", help="skip the OWL check (HermiT needs Java)")
-    p.add_argument("--base", metavar="IRI", help="base IRI for relative IRIs (default: the plant's)")
+    base = p.add_mutually_exclusive_group()
+    base.add_argument("--plant", help="check as plant NAME would be loaded (default: file stem)")
+    base.add_argument("--base", metavar="IRI", help="base IRI for relative IRIs (default: the plant's)")
     p.set_defaults(func=cmd_validate)
 
     p = sub.add_parser("query", help="run a SPARQL query file against a world model")

@@ -1,4 +1,14 @@
-"""Checking RDF files before they enter the world model: Turtle syntax, SHACL shapes, OWL.
+"""Checking RDF files before they enter the world model: Turtle syntax, shapes, coherence, OWL.
+
+A plant model is checked in this order, each step only on what the one before let through:
+
+1. syntax: it parses as Turtle (a UTF-8 byte order mark at the start is accepted);
+2. shacl: what SHACL cannot say, checked here (it holds triples; its ``:plant`` and trusses are
+   under the plant's base IRI, i.e. its IRIs are relative; no length is NaN, which pyshacl
+   cannot compare), then the SHACL shapes of ``ontology/shapes.ttl``;
+3. coherence: ``rules/coherence.lp`` on the model's height windows and spacings: every truss
+   keeps a height it can take, and each pair of trusses that contradicts it is named;
+4. owl: consistency with the ontology (HermiT), with ``hypograph validate`` only.
 
 Every problem is reported with the file, the node and property it concerns, and a message a
 user can act on; nothing is loaded unless the whole file passes.
@@ -6,9 +16,12 @@ user can act on; nothing is loaded unless the whole file passes.
 
 from __future__ import annotations
 
+import math
 import shutil
 import tempfile
+from collections import defaultdict
 from dataclasses import dataclass, field
+from functools import cache
 from pathlib import Path
 
 import pyoxigraph as ox
@@ -17,10 +30,18 @@ from pyshacl import validate as shacl_validate
 from rdflib.namespace import SH
 
 from reasoner.errors import InputError, ValidationError
-from reasoner.resources import ontology_dir
-from reasoner.vocabulary import PREFIXES
+from reasoner.resources import ontology_dir, rule_file
+from reasoner.rule_engine import Fact, atoms, fact, solve
+from reasoner.vocabulary import HG, PREFIXES, RDF_TYPE, TOM
 
 ONTOLOGY_FILES = ("core.ttl", "tomato.ttl")
+_BOM = b"\xef\xbb\xbf"
+_FLOATS = frozenset({"http://www.w3.org/2001/XMLSchema#double",
+                     "http://www.w3.org/2001/XMLSchema#float"})
+_PLAIN_NUMBERS = frozenset({rdflib.XSD.integer, rdflib.XSD.decimal})
+# the classes of a plant model's own nodes: each must be under the plant's base IRI
+_PLANT_PARTS = (TOM.Plant, TOM.Stem, TOM.Truss, TOM.LeafDeck, TOM.Leaf, HG.Frame,
+                HG.GeometricConnection)
 
 
 @dataclass
@@ -39,17 +60,39 @@ class Report:
 def parse_turtle(path: Path, base_iri: str | None = None) -> list[ox.Quad]:
     """Parse a Turtle file into quads (default graph), or raise naming the file and line.
 
+    A UTF-8 byte order mark at the start is skipped: the file is still valid UTF-8 Turtle.
+
     Raises:
         InputError: if the file is missing or does not parse.
     """
     if not path.is_file():
         raise InputError(f"{path}: no such file")
     try:
-        return list(ox.parse(path=str(path), format=ox.RdfFormat.TURTLE, base_iri=base_iri))
+        data = path.read_bytes()
+        data = data[len(_BOM):] if data.startswith(_BOM) else data
+        return list(ox.parse(data, format=ox.RdfFormat.TURTLE, base_iri=base_iri))
     except SyntaxError as error:
         raise InputError(f"{path}: Turtle syntax error: {error}") from None
     except (OSError, ValueError) as error:
         raise InputError(f"{path}: cannot read: {error}") from None
+
+
+# --- naming nodes in messages ----------------------------------------------------------------
+
+
+def _namespaces(base_iri: str | None) -> list[tuple[str, str]]:
+    """(namespace, prefix) pairs to abbreviate IRIs with, longest namespace first."""
+    pairs = [(iri, prefix) for prefix, iri in PREFIXES.items()]
+    if base_iri:
+        pairs.append((base_iri, ""))
+    return sorted(pairs, key=lambda pair: -len(pair[0]))
+
+
+def _abbreviate(text: str, base_iri: str | None) -> str:
+    """``text`` with every IRI of a known namespace (and the plant's base) abbreviated."""
+    for iri, prefix in _namespaces(base_iri):
+        text = text.replace(iri, f"{prefix}:")
+    return text
 
 
 def _short(term: rdflib.term.Node, graph: rdflib.Graph) -> str:
@@ -57,7 +100,20 @@ def _short(term: rdflib.term.Node, graph: rdflib.Graph) -> str:
         return str(term.n3(graph.namespace_manager))
     if isinstance(term, rdflib.BNode):
         return "[blank node]"
-    return str(term.n3())
+    if isinstance(term, rdflib.Literal) and term.datatype in _PLAIN_NUMBERS:
+        return str(term)
+    return str(term.n3(graph.namespace_manager))
+
+
+def _ox_short(term: ox.NamedNode | ox.BlankNode | ox.Literal | ox.Triple, base_iri: str | None) -> str:
+    if isinstance(term, ox.NamedNode):
+        short = _abbreviate(term.value, base_iri)
+        return short if short != term.value else str(term)
+    if isinstance(term, ox.BlankNode):
+        return "[blank node]"
+    if isinstance(term, ox.Literal) and term.datatype.value.startswith(PREFIXES["xsd"]):
+        return f'"{term.value}"^^xsd:{term.datatype.value[len(PREFIXES["xsd"]):]}'
+    return str(term)
 
 
 def _path_text(results: rdflib.Graph, path: rdflib.term.Node | None, data: rdflib.Graph) -> str:
@@ -79,6 +135,11 @@ def _rdflib_graph(quads: list[ox.Quad]) -> rdflib.Graph:
     return graph
 
 
+@cache
+def _ontology_quads() -> tuple[ox.Quad, ...]:
+    return tuple(q for name in ONTOLOGY_FILES for q in parse_turtle(ontology_dir() / name))
+
+
 def _ontology_graph() -> rdflib.Graph:
     graph = rdflib.Graph()
     for name in ONTOLOGY_FILES:
@@ -86,31 +147,219 @@ def _ontology_graph() -> rdflib.Graph:
     return graph
 
 
+# --- step 2: what SHACL cannot say, then the shapes ------------------------------------------
+
+
+def not_a_number_violations(quads: list[ox.Quad], base_iri: str | None = None) -> list[str]:
+    """One line per ``"NaN"`` value: a valid xsd:double, but no length, and pyshacl cannot
+    compare it (so the shapes are not run while there is one)."""
+    lines = []
+    for quad in quads:
+        value = quad.object
+        if isinstance(value, ox.Literal) and value.datatype.value in _FLOATS:
+            try:
+                nan = math.isnan(float(value.value))
+            except ValueError:
+                continue
+            if nan:
+                lines.append(f"node {_ox_short(quad.subject, base_iri)}, property "
+                             f"{_ox_short(quad.predicate, base_iri)}: NaN is not a number: every "
+                             f"length must be a finite number (metres) (value {_ox_short(value, base_iri)})")
+    return sorted(lines)
+
+
+def plant_violations(quads: list[ox.Quad], base_iri: str | None = None) -> list[str]:
+    """What the shapes cannot say about a plant model as a whole.
+
+    A model must hold triples (an empty file or one with only prefixes is no model), and its
+    ``:plant`` and its trusses must be under the plant's base IRI (``base_iri``): a model with
+    absolute IRIs parses and may satisfy every shape, but the world model finds no plant under
+    the name it was loaded as. Without ``base_iri`` only the first point is checked.
+    """
+    if not quads:
+        return ["no triples: an empty plant model (it needs a :plant with its frame, stem, "
+                "trusses and leaf deck; see the README, 'Writing a plant model')"]
+    if base_iri is None:
+        return []
+    typed: dict[str, set[str]] = defaultdict(set)
+    outside: list[tuple[int, str]] = []  # (kind, node): the plant first, then its parts
+    for quad in quads:
+        if (quad.predicate == RDF_TYPE and isinstance(quad.object, ox.NamedNode)
+                and quad.object in _PLANT_PARTS):
+            typed[quad.object.value].add(str(quad.subject))
+            subject = quad.subject
+            if not (isinstance(subject, ox.NamedNode) and subject.value.startswith(base_iri)):
+                outside.append((_PLANT_PARTS.index(quad.object), str(subject)))
+    missing = []
+    if str(ox.NamedNode(base_iri + "plant")) not in typed[TOM.Plant.value]:
+        missing.append("tom:Plant :plant")
+    trusses = typed[TOM.Truss.value]
+    if not any(t.startswith(f"<{base_iri}") for t in trusses):
+        missing.append("truss")
+    if missing:
+        line = f"no {' and no '.join(missing)} under the plant's base IRI <{base_iri}>"
+        if outside:
+            line += (f": the model's IRIs are absolute (e.g. {min(outside)[1]}); write them "
+                     "relative to the file (@prefix : <> .)")
+        return [line]
+    return [f"node {iri}: a truss outside the plant's base IRI <{base_iri}>; write its IRI "
+            "relative to the file (@prefix : <> .)"
+            for iri in sorted({node for _, node in outside} & trusses)]
+
+
 def shacl_violations(quads: list[ox.Quad], base_iri: str | None = None) -> list[str]:
-    """Validate quads against ``ontology/shapes.ttl``; one line per violation."""
-    data = _rdflib_graph(quads)
+    """Validate quads against ``ontology/shapes.ttl``; one line per violation.
+
+    The data graph is an in-memory pyoxigraph store holding the model and the ontology, so
+    that pyshacl runs the shapes' SPARQL-based constraints with Oxigraph (rdflib would parse
+    each query again for every focus node: seconds instead of milliseconds).
+    """
+    data = ox.Store()
+    data.extend(ox.Quad(q.subject, q.predicate, q.object) for q in [*quads, *_ontology_quads()])
+    names = rdflib.Graph()  # only to abbreviate IRIs
+    for prefix, iri in PREFIXES.items():
+        names.bind(prefix, iri)
     if base_iri:
-        data.bind("", base_iri)
+        names.bind("", base_iri)
     shapes = rdflib.Graph().parse(ontology_dir() / "shapes.ttl", format="turtle")
     conforms, results, _ = shacl_validate(
-        data, shacl_graph=shapes, ont_graph=_ontology_graph(), inference="none",
-        allow_warnings=True,
+        data,  # type: ignore[arg-type]  # pyshacl takes a pyoxigraph Store; its hints omit it
+        shacl_graph=shapes, inference="none", allow_warnings=True, inplace=True,
     )
     if conforms:
         return []
     lines = []
     assert isinstance(results, rdflib.Graph)
-    for result in results.subjects(rdflib.RDF.type, SH.ValidationResult):
+    # the report's own results: a nested shape's (sh:node) come again in their sh:detail
+    for result in results.objects(None, SH.result):
         focus = results.value(result, SH.focusNode)
         path = results.value(result, SH.resultPath)
         message = results.value(result, SH.resultMessage)
         value = results.value(result, SH.value)
-        where = _short(focus, data) if focus is not None else "?"
-        prop = _path_text(results, path, data)
-        text = str(message) if message is not None else "violates a shape"
-        extra = f" (value {_short(value, data)})" if value is not None else ""
-        lines.append(f"node {where}, property {prop}: {text}{extra}")
+        where = _short(focus, names) if focus is not None else "?"
+        prop = f", property {_path_text(results, path, names)}" if path is not None else ""
+        text = _abbreviate(str(message), base_iri) if message is not None else "violates a shape"
+        extra = ""
+        if value is not None and value != focus:  # a SPARQL constraint's value is its focus
+            extra = f" (value {_short(value, names)})"
+        lines.append(f"node {where}{prop}: {text}{extra}")
     return sorted(lines)
+
+
+# --- step 3: coherence of the windows and spacings (a rule) ----------------------------------
+
+
+def _mm(metres: float) -> int:
+    return round(metres * 1000.0)
+
+
+def _metres(mm: int) -> str:
+    text = f"{mm / 1000.0:.3f}"
+    return text[:-1] if text.endswith("0") else text
+
+
+def _number(term: ox.NamedNode | ox.BlankNode | ox.Literal | ox.Triple | None) -> float | None:
+    if not isinstance(term, ox.Literal):
+        return None
+    try:
+        number = float(term.value)
+    except ValueError:
+        return None
+    return number if math.isfinite(number) else None
+
+
+@dataclass
+class _Model:
+    """The trusses, windows and spacings of a parsed plant model, in millimetres."""
+
+    ranks: dict[str, int] = field(default_factory=dict)
+    windows: dict[str, tuple[int, int]] = field(default_factory=dict)
+    spacings: dict[tuple[str, str], str] = field(default_factory=dict)  # (lower, upper) → node
+    facts: list[Fact] = field(default_factory=list)
+
+
+def _coherence_model(quads: list[ox.Quad]) -> _Model:
+    types: dict[str, set[str]] = defaultdict(set)
+    values: dict[tuple[str, str], list[ox.NamedNode | ox.BlankNode | ox.Literal | ox.Triple]]
+    values = defaultdict(list)
+    for quad in quads:
+        subject = str(quad.subject)
+        if quad.predicate == RDF_TYPE:
+            types[subject].add(str(quad.object))
+        values[(subject, quad.predicate.value)].append(quad.object)
+
+    def one(subject: str, prop: ox.NamedNode) -> ox.NamedNode | ox.BlankNode | ox.Literal | ox.Triple | None:
+        found = values.get((subject, prop.value), [])
+        return found[0] if len(found) == 1 else None
+
+    model = _Model()
+    truss, stem = str(TOM.Truss), str(TOM.Stem)
+    for node, kinds in types.items():
+        rank = _number(one(node, HG.rank))
+        if truss in kinds and rank is not None:
+            model.ranks[node] = int(rank)
+    for (node, prop), objects in values.items():
+        if prop != HG.source.value or len(objects) != 1:
+            continue
+        source, target = str(objects[0]), one(node, HG.target)
+        lo, hi = _number(one(node, HG.zMin)), _number(one(node, HG.zMax))
+        if target is None or lo is None or hi is None or str(target) not in model.ranks:
+            continue
+        if stem in types.get(source, set()):
+            model.windows[str(target)] = (_mm(lo), _mm(hi))
+            model.facts.append(fact("abs_range", str(target), _mm(lo), _mm(hi)))
+        elif source in model.ranks:
+            model.spacings[(source, str(target))] = node
+            model.facts.append(fact("spacing", source, str(target), _mm(lo), _mm(hi)))
+    model.facts += [fact("truss", node, rank) for node, rank in model.ranks.items()]
+    return model
+
+
+def coherence_violations(quads: list[ox.Quad], base_iri: str | None = None) -> list[str]:
+    """Run ``rules/coherence.lp`` on a plant model's windows and spacings; one line per problem.
+
+    Each pair of trusses whose windows the spacings between them contradict gets a line naming
+    both, their windows and the spacing; a truss left without a height for another reason gets
+    a line of its own. Meant for a model that satisfies the shapes (ranks unique and without
+    gaps, each spacing between neighbours): others give facts it does not describe.
+    """
+    model = _coherence_model(quads)
+    if not model.ranks:
+        return []
+    result = solve([rule_file("coherence")], model.facts, max_models=1)
+    answer = result.models[0]
+
+    def name(node: str) -> str:
+        if node.startswith("_:"):
+            return "[blank node]"
+        short = _abbreviate(node[1:-1], base_iri)
+        return short if short != node[1:-1] else node
+
+    lines: list[tuple[int, int, str]] = []
+    named: set[str] = set()
+    for upper, lower, lo, hi in atoms(answer, "incoherent", 4):
+        upper, lower, lo, hi = str(upper), str(lower), int(lo), int(hi)
+        named |= {upper, lower}
+        (a, b), (c, d) = model.windows[upper], model.windows[lower]
+        link = model.spacings.get((lower, upper))
+        how = (f"spacing {name(link)}" if link is not None else
+               f"the spacings from {name(lower)} up to {name(upper)}")
+        lines.append((model.ranks[upper], -model.ranks[lower],
+                      f"node {name(upper)}: no height in its window {_metres(a)}-{_metres(b)} m "
+                      f"is {_metres(lo)}-{_metres(hi)} m above any height of {name(lower)} in its "
+                      f"window {_metres(c)}-{_metres(d)} m ({how})"))
+    for (node,) in atoms(answer, "empty_window", 1):
+        node = str(node)
+        if node in named or node not in model.windows:
+            continue
+        a, b = model.windows[node]
+        lines.append((model.ranks[node], 0,
+                      f"node {name(node)}: the other trusses' windows and spacings leave no height "
+                      f"in its window {_metres(a)}-{_metres(b)} m"))
+    return [text for _, _, text in sorted(lines)]
+
+
+# --- step 4: OWL ---------------------------------------------------------------------------
 
 
 def owl_violations(quads: list[ox.Quad]) -> list[str]:
@@ -145,10 +394,28 @@ def owl_violations(quads: list[ox.Quad]) -> list[str]:
     return [f"OWL: class {iri} is unsatisfiable" for iri in unsat]
 
 
+# --- the whole check -------------------------------------------------------------------------
+
+
+def model_violations(quads: list[ox.Quad], base_iri: str | None = None) -> tuple[list[str], list[str]]:
+    """Steps 2 and 3 on parsed quads: the violations, and the checks that ran.
+
+    Each step runs only on a model the one before let through: the shapes not on a model with
+    a NaN, the coherence rule not on a model that breaks the shapes.
+    """
+    violations = not_a_number_violations(quads, base_iri)
+    if violations:
+        return violations, []
+    violations = plant_violations(quads, base_iri) + shacl_violations(quads, base_iri)
+    if violations:
+        return violations, ["shacl"]
+    return coherence_violations(quads, base_iri), ["shacl", "coherence"]
+
+
 def validate_file(
     path: Path, *, base_iri: str | None = None, shapes: bool = True, owl: bool = True
 ) -> Report:
-    """Validate a Turtle file: syntax, then the SHACL shapes, then OWL consistency.
+    """Validate a Turtle file: syntax, then the shapes and the coherence, then OWL consistency.
 
     A syntax error stops the checks (reported as the single violation).
     """
@@ -160,8 +427,9 @@ def validate_file(
         return report
     report.checks.append("syntax")
     if shapes:
-        report.violations += shacl_violations(quads, base_iri)
-        report.checks.append("shacl")
+        violations, checks = model_violations(quads, base_iri)
+        report.violations += violations
+        report.checks += checks
     if owl:
         report.violations += owl_violations(quads)
         report.checks.append("owl")
@@ -169,11 +437,17 @@ def validate_file(
 
 
 def require_valid_plant(path: Path, base_iri: str) -> list[ox.Quad]:
-    """Parse and SHACL-validate a plant model; return its quads, or raise ValidationError."""
+    """Parse and check a plant model (shapes and coherence); return its quads, or raise.
+
+    Raises:
+        InputError: the file is missing or does not parse (file and line).
+        ValidationError: the model breaks the shapes or is not coherent; the message names the
+            file, how many violations and the first, and ``violations`` holds them all.
+    """
     quads = parse_turtle(path, base_iri)
-    violations = shacl_violations(quads, base_iri)
+    violations, _ = model_violations(quads, base_iri)
     if violations:
         raise ValidationError(
-            f"{path}: {len(violations)} SHACL violation(s), first: {violations[0]}", violations
+            f"{path}: {len(violations)} violation(s), first: {violations[0]}", violations
         )
     return quads

@@ -43,7 +43,8 @@ HG = Namespace(
     Decision ruleFile derivedAtom query status
     Abandonment abandonedBy process reason
     incomplete ReasoningBounds maxHypotheses solveTimeout
-    scenario episode seed""",
+    scenario episode seed
+    PlantModel model sourceFile contentHash""",
 )
 TOM = Namespace(
     "https://w3id.org/hypograph/tomato#",
@@ -86,6 +87,7 @@ ROBOT_FRAME = NamedNode(_ROOT + "robot/base")
 CAMERA = NamedNode(_ROOT + "robot/camera")
 RUN_BASE = _ROOT + "run/"                # tasks, executions, detections, hypotheses
 AGENT_BASE = _ROOT + "agent/"            # + "USER@HOST": who runs tasks, by default
+SKOLEM_BASE = _ROOT + ".well-known/genid/"  # + "<hash>/<label>": a model's blank nodes, as IRIs
 
 # --- named graphs --------------------------------------------------------------------------
 _GRAPH = _ROOT + "graph/"
@@ -93,6 +95,7 @@ ONTOLOGY_GRAPH = NamedNode(_GRAPH + "ontology")
 SKILLS_GRAPH = NamedNode(_GRAPH + "skills")
 HYPOTHESIS_INDEX_GRAPH = NamedNode(_GRAPH + "hypotheses")
 GROUND_TRUTH_GRAPH = NamedNode(_GRAPH + "ground-truth")   # simulation only; never read by reasoning
+PLANTS_GRAPH = NamedNode(_GRAPH + "plants")   # each plant's hg:model link(s) to its model graph
 
 
 def plant_base(plant: str) -> str:
@@ -105,9 +108,19 @@ def plant_iri(plant: str) -> NamedNode:
     return NamedNode(plant_base(plant) + "plant")
 
 
-def prior_graph(plant: str) -> NamedNode:
-    """The named graph holding the prior knowledge (the plant model) of ``plant``."""
-    return NamedNode(f"{_GRAPH}prior/{plant}")
+def plant_name(iri: NamedNode) -> str | None:
+    """The name of the plant whose ``tom:Plant`` node is ``iri`` (the inverse of plant_iri)."""
+    name = iri.value.removeprefix(PLANT_BASE).removesuffix("/plant")
+    return name if plant_iri(name) == iri else None
+
+
+def model_graph(digest: str) -> NamedNode:
+    """The named graph of a plant model as loaded, named by its content hash (sha256, hex).
+
+    Which plant it is the prior knowledge of is said in PLANTS_GRAPH (``<plant> hg:model <graph>``);
+    the world model resolves a plant to it (``WorldModel.prior_graph``).
+    """
+    return NamedNode(f"{_GRAPH}model/{digest}")
 
 
 def localisation_graph(plant: str) -> NamedNode:

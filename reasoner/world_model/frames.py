@@ -26,7 +26,6 @@ from reasoner.vocabulary import (
     ROBOT_FRAME,
     localisation_graph,
     plant_base,
-    prior_graph,
 )
 from reasoner.world_model.prior import PriorGraphs
 from skills.types import Vec3
@@ -94,7 +93,7 @@ class Frames(PriorGraphs):
 
     def _query_frame_graph(self, plant: str, obj: NamedNode) -> FrameGraph:
         rows = self.select("select_connection_chain", {"object": obj},
-                           default_graph=[prior_graph(plant), localisation_graph(plant)])
+                           default_graph=[self.prior_graph(plant), localisation_graph(plant)])
         plain = [{k: (v.value if not isinstance(v, ox.Triple) else str(v)) for k, v in r.items()}
                  for r in rows]
         return FrameGraph([connection_from_row(r) for r in plain])

@@ -29,7 +29,7 @@ def truss_query(tmp_path: Path) -> Path:
 
 def test_validate_accepts_a_good_model_and_lists_violations(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["validate", "--no-owl", str(DATA / "five_truss.ttl")]) == 0
-    assert "valid (syntax, shacl)" in capsys.readouterr().out
+    assert "valid (syntax, shacl, coherence)" in capsys.readouterr().out
     assert main(["validate", "--no-owl", str(DATA / "truss_without_range.ttl"),
                  str(DATA / "negative_spread.ttl")]) == 1
     out = capsys.readouterr().out
@@ -72,7 +72,7 @@ def test_dump_parses_as_trig_with_named_graphs(tmp_path: Path, capsys: pytest.Ca
     out_file = tmp_path / "dump.trig"
     assert main(["dump", "--store", store, "-o", str(out_file)]) == 0
     graphs = {q.graph_name for q in ox.parse(path=str(out_file), format=ox.RdfFormat.TRIG)}
-    assert ox.NamedNode("https://w3id.org/hypograph/graph/prior/three_truss") in graphs
+    assert ox.NamedNode("https://w3id.org/hypograph/graph/plants") in graphs
 
 
 @pytest.mark.parametrize(("argv", "message"), [

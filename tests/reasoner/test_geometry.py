@@ -54,7 +54,7 @@ def test_the_chain_query_composes_connections_stored_in_the_world_model() -> Non
     # the chain query reads the prior and localisation graphs; the extra graph is a user's own,
     # so read it by passing it explicitly through the frame graph of the prior + extra graphs
     rows = wm.select("select_connection_chain", {"object": extra},
-                     default_graph=[g, *[x for x in wm.graphs() if "prior" in x.value or "localisation" in x.value]])
+                     default_graph=[g, wm.prior_graph(plant), *[x for x in wm.graphs() if "localisation" in x.value]])
     assert {r["connection"].value for r in rows} >= {conn.value, truss3.iri.value + "OnStem"}
     position = wm.position(plant, truss3.iri, ROBOT_FRAME)
     assert np.allclose(position.mean, [0.9, -0.2, 0.82])

@@ -12,7 +12,7 @@ import pytest
 
 from reasoner.records import DetectionRecord, ExecutionRecord, HypothesisRecord, ViewpointRecord
 from reasoner.store import Row
-from reasoner.vocabulary import HG, ROBOT_FRAME, plant_iri, prior_graph
+from reasoner.vocabulary import HG, ROBOT_FRAME, plant_iri
 from reasoner.world_model import WorldModel
 from tests.conftest import DATA
 
@@ -163,7 +163,7 @@ def test_many_plants_share_one_store_without_mixing(wm: WorldModel) -> None:
     b = wm.load_plant("four_truss", "row1-plant2")
     assert len(wm.trusses(a)) == 3 and len(wm.trusses(b)) == 4
     assert set(wm.plants()) == {"row1-plant1", "row1-plant2"}
-    assert wm.has_graph(prior_graph(a)) and plant_iri(a) != plant_iri(b)
+    assert wm.has_graph(wm.prior_graph(a)) and plant_iri(a) != plant_iri(b)
 
 
 def test_dump_holds_the_named_graphs_and_parses(wm: WorldModel) -> None:
@@ -171,6 +171,6 @@ def test_dump_holds_the_named_graphs_and_parses(wm: WorldModel) -> None:
     data = wm.dump(ox.RdfFormat.TRIG)
     dataset = ox.Dataset(ox.parse(data, format=ox.RdfFormat.TRIG))
     graphs = {q.graph_name for q in dataset}
-    assert prior_graph("three_truss") in graphs
+    assert wm.prior_graph("three_truss") in graphs
     assert any(isinstance(g, ox.NamedNode) and "/execution/" in g.value for g in graphs)
     assert HG.TrussDetection in {q.object for q in dataset}
