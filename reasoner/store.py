@@ -1,37 +1,64 @@
 """Store backends: one interface over an embedded pyoxigraph store and a SPARQL 1.1 endpoint.
 
 :class:`LocalStore` wraps :class:`pyoxigraph.Store` (in memory, or on disk with a path);
-:class:`RemoteStore` speaks the SPARQL 1.1 Protocol to any endpoint (the ``oxigraph serve``
-server is the reference). Both run the same query text: inputs are bound with pyoxigraph
-``substitutions=`` locally and with an inline ``VALUES`` block remotely, and graph scope is chosen
-by ``default_graph=`` / ``named_graphs=`` (pyoxigraph arguments locally, ``default-graph-uri`` /
-``named-graph-uri`` protocol parameters remotely).
+:class:`RemoteStore` speaks the SPARQL 1.1 Protocol to any endpoint (``oxigraph serve`` is the
+reference; Virtuoso is tested too). Both run the same query text: inputs are bound with
+pyoxigraph ``substitutions=`` locally and with ``VALUES`` blocks remotely, under one rule
+(:mod:`reasoner.query_inputs`), and graph scope is chosen by ``default_graph=`` /
+``named_graphs=`` (pyoxigraph arguments locally, ``default-graph-uri`` / ``named-graph-uri``
+protocol parameters remotely).
 
 Note the protocol rule that both backends follow: when ``default_graph`` is given and
 ``named_graphs`` is not, a query sees no named graphs (so write queries either with a default
 graph or with ``GRAPH`` patterns, not both).
+
+Every query has a time bound (``timeout=`` seconds; None for none). What each backend can do:
+
+* Locally, pyoxigraph cannot interrupt a query, but it hands out solutions lazily: the deadline
+  is checked between solutions, so a query that streams (joins, cross products, paths) stops at
+  the bound. An operator that must see all its input before its first solution (ORDER BY,
+  GROUP BY and aggregates, ASK) is checked when it yields. With ``isolated=True`` the query runs
+  in a worker thread instead and the caller stops waiting at the deadline whatever the query
+  does; the abandoned evaluation runs on in the background until pyoxigraph yields its next
+  solution, and is dropped then (costs a thread switch per query, ~0.1 ms).
+* Remotely, connecting, sending and every read of the answer are bounded by the time left, so
+  the caller gets the error at the deadline; the connection is closed, and the server stops
+  when it next writes (``oxigraph serve --timeout-s`` bounds the server's own work).
+
+On expiry a :class:`~reasoner.errors.QueryError` names the query and its bound, in one line.
 """
 
 from __future__ import annotations
 
-import re
-import urllib.error
+import contextlib
+import http.client
+import json
+import threading
+import time
+import traceback
 import urllib.parse
-import urllib.request
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Protocol
+from typing import Protocol, TypeVar
 
 import pyoxigraph as ox
 
 from reasoner.errors import QueryError, StoreError
+from reasoner.query_inputs import UnreadableQuery, bind_values, check_inputs
+
+__all__ = ["Backend", "LocalStore", "RemoteStore", "Row", "Term", "bind_values", "insert_data"]
 
 Term = ox.NamedNode | ox.BlankNode | ox.Literal | ox.Triple
 Row = dict[str, Term]
+_T = TypeVar("_T")
 
 
 class Backend(Protocol):
-    """What the world model needs from a store."""
+    """What the world model needs from a store.
+
+    ``name`` names the query in errors (``select_trusses.rq``, or a user's file); ``timeout`` is
+    its time bound in seconds (None: unbounded).
+    """
 
     def select(
         self,
@@ -40,6 +67,9 @@ class Backend(Protocol):
         substitutions: Mapping[str, Term] | None = None,
         default_graph: Sequence[ox.NamedNode] | None = None,
         named_graphs: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
+        isolated: bool = False,
     ) -> tuple[list[str], list[Row]]:
         """Run a SELECT query; return its variable names and its rows."""
         ...
@@ -50,6 +80,8 @@ class Backend(Protocol):
         *,
         substitutions: Mapping[str, Term] | None = None,
         default_graph: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
     ) -> bool:
         """Run an ASK query."""
         ...
@@ -75,17 +107,75 @@ class Backend(Protocol):
         ...
 
 
-def _rows(solutions: ox.QuerySolutions) -> tuple[list[str], list[Row]]:
+class _Deadline:
+    """The time bound of one query: when it ends, and the error that says so."""
+
+    def __init__(self, name: str, bound: float | None) -> None:
+        self.name = name
+        self.bound = bound
+        self.at = None if bound is None else time.monotonic() + bound
+
+    def left(self) -> float | None:
+        """Seconds left (never below a millisecond), or None when unbounded."""
+        return None if self.at is None else max(self.at - time.monotonic(), 0.001)
+
+    def passed(self) -> bool:
+        return self.at is not None and time.monotonic() >= self.at
+
+    def check(self) -> None:
+        if self.passed():
+            raise self.error()
+
+    def error(self) -> QueryError:
+        return QueryError(f"{self.name} ran past its {self.bound} s time bound (query_timeout)")
+
+
+def _rows(solutions: ox.QuerySolutions, deadline: _Deadline | None = None,
+          stop: threading.Event | None = None) -> tuple[list[str], list[Row]]:
     names = [v.value for v in solutions.variables]
     rows: list[Row] = []
     for solution in solutions:
+        if deadline is not None:
+            deadline.check()
+        if stop is not None and stop.is_set():
+            break
         row: Row = {}
         for name in names:
             value = solution[name]
             if value is not None:
                 row[name] = value
         rows.append(row)
+    if deadline is not None:
+        deadline.check()
     return names, rows
+
+
+def _in_worker(work: Callable[[], _T], deadline: _Deadline, stop: threading.Event) -> _T:
+    """Run ``work`` in a daemon thread; stop waiting for it at the deadline."""
+    outcome: list[_T] = []
+    failure: list[BaseException] = []
+
+    def run() -> None:
+        try:
+            outcome.append(work())
+        except BaseException as error:  # handed to the caller
+            # pyoxigraph's results must be dropped by the thread that made them: clear the
+            # frames the error holds here, before it crosses to the caller's thread
+            seen: BaseException | None = error
+            while seen is not None:
+                traceback.clear_frames(seen.__traceback__)
+                seen = seen.__cause__ or seen.__context__
+            failure.append(error)
+
+    worker = threading.Thread(target=run, name=f"query {deadline.name}", daemon=True)
+    worker.start()
+    worker.join(deadline.left())
+    if worker.is_alive():
+        stop.set()  # the worker drops the rest when pyoxigraph next yields
+        raise deadline.error()
+    if failure:
+        raise failure[0]
+    return outcome[0]
 
 
 class LocalStore:
@@ -113,11 +203,25 @@ class LocalStore:
         substitutions: Mapping[str, Term] | None = None,
         default_graph: Sequence[ox.NamedNode] | None = None,
         named_graphs: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
+        isolated: bool = False,
     ) -> tuple[list[str], list[Row]]:
-        result = self._run(query, substitutions, default_graph, named_graphs)
-        if not isinstance(result, ox.QuerySolutions):
-            raise QueryError("expected a SELECT query")
-        return _rows(result)
+        deadline = _Deadline(name, timeout)
+        stop = threading.Event()
+
+        def work() -> tuple[list[str], list[Row]]:
+            result = self._run(query, substitutions, default_graph, named_graphs, name)
+            if not isinstance(result, ox.QuerySolutions):
+                raise QueryError(f"{name} is not a SELECT query")
+            try:
+                return _rows(result, None if isolated else deadline, stop)
+            except (RuntimeError, ValueError, OSError) as error:  # raised while evaluating
+                raise QueryError(f"query failed: {error}") from None
+
+        if isolated and timeout is not None:
+            return _in_worker(work, deadline, stop)
+        return work()
 
     def ask(
         self,
@@ -125,10 +229,14 @@ class LocalStore:
         *,
         substitutions: Mapping[str, Term] | None = None,
         default_graph: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
     ) -> bool:
-        result = self._run(query, substitutions, default_graph, None)
+        deadline = _Deadline(name, timeout)
+        result = self._run(query, substitutions, default_graph, None, name)
         if not isinstance(result, ox.QueryBoolean):
-            raise QueryError("expected an ASK query")
+            raise QueryError(f"{name} is not an ASK query")
+        deadline.check()  # pyoxigraph answers ASK in one call: checked when it returns
         return bool(result)
 
     def _run(
@@ -137,7 +245,11 @@ class LocalStore:
         substitutions: Mapping[str, Term] | None,
         default_graph: Sequence[ox.NamedNode] | None,
         named_graphs: Sequence[ox.NamedNode] | None,
+        name: str,
     ) -> ox.QuerySolutions | ox.QueryBoolean | ox.QueryTriples:
+        if substitutions:
+            with contextlib.suppress(UnreadableQuery):  # pyoxigraph says why, below
+                check_inputs(query, substitutions, name)
         subs = {ox.Variable(k): v for k, v in (substitutions or {}).items()}
         named: list[ox.NamedNode | ox.BlankNode] | None = (
             list(named_graphs) if named_graphs is not None else None
@@ -186,79 +298,135 @@ class LocalStore:
             self._store.flush()
 
 
-_WHERE = re.compile(r"\bWHERE\s*\{", re.IGNORECASE)
-
-
-def bind_values(query: str, substitutions: Mapping[str, Term]) -> str:
-    """Bind inputs of ``query`` with an inline ``VALUES`` block at the start of its WHERE clause.
-
-    Inside the group, every FILTER (including ``NOT EXISTS``) sees the bound values, which is
-    what pyoxigraph's substitution gives. The terms are written with ``str()`` of pyoxigraph
-    terms, which escapes them correctly.
-    """
-    if not substitutions:
-        return query
-    match = _WHERE.search(query)
-    if match is None:
-        raise QueryError("a query with inputs needs a WHERE { … } clause to bind them remotely")
-    names = " ".join(f"?{name}" for name in substitutions)
-    values = " ".join(str(term) for term in substitutions.values())
-    block = f" VALUES ({names}) {{ ({values}) }} "
-    return query[: match.end()] + block + query[match.end() :]
-
-
 def insert_data(quads: Iterable[ox.Quad]) -> str:
-    """A SPARQL ``INSERT DATA`` update for ``quads``, built from ``str()`` of pyoxigraph terms."""
+    """A SPARQL update that adds ``quads``, built from ``str()`` of pyoxigraph terms.
+
+    It is ``INSERT DATA``, or ``INSERT { … } WHERE { }`` when a quad holds a blank node (the
+    same in SPARQL 1.1, and the form Virtuoso accepts blank nodes in).
+    """
     by_graph: dict[str, list[str]] = {}
+    blank = False
     for quad in quads:
         graph = "" if isinstance(quad.graph_name, ox.DefaultGraph) else str(quad.graph_name)
         by_graph.setdefault(graph, []).append(f"{quad.subject} {quad.predicate} {quad.object} .")
+        blank = blank or isinstance(quad.subject, ox.BlankNode) or isinstance(quad.object,
+                                                                              ox.BlankNode)
     parts = []
     for graph, triples in by_graph.items():
         body = "\n".join(triples)
         parts.append(f"GRAPH {graph} {{\n{body}\n}}" if graph else body)
-    return "INSERT DATA {\n" + "\n".join(parts) + "\n}"
+    return ("INSERT {\n" if blank else "INSERT DATA {\n") + "\n".join(parts) + (
+        "\n} WHERE { }" if blank else "\n}")
+
+
+# Every quad in one SELECT, so any SPARQL 1.1 server can be dumped (a CONSTRUCT gives triples,
+# not quads; Oxigraph's GET /store is its own). The default graph holds what no named graph holds:
+# on a server whose default graph is the union of its named graphs (Virtuoso) that is nothing.
+_DUMP = """SELECT ?g ?s ?p ?o WHERE {
+  { GRAPH ?g { ?s ?p ?o } } UNION { ?s ?p ?o MINUS { GRAPH ?h { ?s ?p ?o } } }
+}"""
+
+
+def _parsed(body: bytes, name: str) -> tuple[list[str], list[Row]] | bool:
+    result = ox.parse_query_results(body, format=ox.QueryResultsFormat.JSON)
+    if isinstance(result, ox.QueryBoolean):
+        return bool(result)
+    if isinstance(result, ox.QuerySolutions):
+        return _rows(result)
+    raise QueryError(f"{name} is not a SELECT or ASK query")
+
+
+def _relabel_blank_nodes(body: bytes) -> bytes:
+    """A JSON results document with its blank node labels made valid (``b0``, ``b1``, …).
+
+    Some servers label blank nodes with IRIs of their own (Virtuoso: ``nodeID://b10000``), which
+    pyoxigraph refuses; a label only says which results name the same node, so it is renamed.
+    """
+    document = json.loads(body)
+    labels: dict[str, str] = {}
+    for binding in document.get("results", {}).get("bindings", []):
+        for value in binding.values():
+            if value.get("type") == "bnode":
+                value["value"] = labels.setdefault(value["value"], f"b{len(labels)}")
+    return json.dumps(document).encode()
+
+
+def _endpoints(url: str) -> tuple[str, str]:
+    """The query and update URLs of an endpoint given by its root or its query URL."""
+    root = url.rstrip("/")
+    if root.endswith("/query"):
+        return root, root.removesuffix("/query") + "/update"
+    if root.endswith("/sparql"):
+        return root, root  # Virtuoso and others: one URL for both
+    return root + "/query", root + "/update"
 
 
 class RemoteStore:
-    """A SPARQL 1.1 endpoint (Protocol for queries and updates, Graph Store Protocol for dumps).
+    """A SPARQL 1.1 endpoint (the Protocol for queries and updates; dumps by a SELECT).
 
-    ``url`` is the server root (``http://127.0.0.1:7878``) or its query endpoint
-    (``…/query``); the update endpoint is ``…/update`` and the graph store ``…/store``, as on
-    ``oxigraph serve``.
+    ``url`` is the server root (``http://127.0.0.1:7878``, as ``oxigraph serve``: queries at
+    ``…/query``, updates at ``…/update``), its query URL (``…/query``), or one URL for both
+    (``…/sparql``, as Virtuoso); ``update_url`` overrides the update URL. ``timeout`` bounds
+    connecting and each read of an update, a listing or a dump (seconds); a query has its own
+    bound (see the module).
     """
 
-    def __init__(self, url: str, *, timeout: float = 10.0) -> None:
-        root = url.rstrip("/")
-        if root.endswith("/query") or root.endswith("/sparql"):
-            root = root.rsplit("/", 1)[0]
-        self.url = root
+    def __init__(self, url: str, *, timeout: float = 10.0, update_url: str | None = None) -> None:
+        parts = urllib.parse.urlsplit(url)
+        if parts.scheme not in ("http", "https") or not parts.hostname:
+            raise StoreError(f"endpoint {url!r} is not an http(s) URL")
+        self.url = url.rstrip("/")
+        self.query_url, self.update_url = _endpoints(url)
+        if update_url is not None:
+            self.update_url = update_url
         self.timeout = timeout
-        self.ask("ASK WHERE { }")  # fail now, with a clear message, if nobody answers
+        self.ask("ASK WHERE { }", timeout=timeout)  # fail now, clearly, if nobody answers
 
-    def _post(self, endpoint: str, params: list[tuple[str, str]], accept: str) -> bytes:
+    def _post(self, url: str, params: list[tuple[str, str]], accept: str,
+              deadline: _Deadline | None = None) -> bytes:
         data = urllib.parse.urlencode(params).encode()
-        request = urllib.request.Request(
-            f"{self.url}/{endpoint}",
-            data=data,
-            headers={"Accept": accept, "Content-Type": "application/x-www-form-urlencoded"},
-        )
-        return self._send(request)
+        headers = {"Accept": accept, "Content-Type": "application/x-www-form-urlencoded"}
+        return self._send("POST", url, data, headers, deadline)
 
-    def _send(self, request: urllib.request.Request) -> bytes:
+    def _send(self, method: str, url: str, data: bytes | None, headers: dict[str, str],
+              deadline: _Deadline | None) -> bytes:
+        """One HTTP exchange; with a deadline, every step is bounded by the time left."""
+        parts = urllib.parse.urlsplit(url)
+        kind = http.client.HTTPSConnection if parts.scheme == "https" else http.client.HTTPConnection
+        left = deadline.left() if deadline is not None else None
+        connection = kind(parts.netloc, timeout=self.timeout if left is None else left)
         try:
-            with urllib.request.urlopen(request, timeout=self.timeout) as response:
-                body: bytes = response.read()
-                return body
-        except urllib.error.HTTPError as error:
-            message = error.read().decode(errors="replace").strip().splitlines()
-            detail = message[0] if message else error.reason
-            if error.code == 400:
-                raise QueryError(f"endpoint {self.url} rejected the request: {detail}") from None
-            raise StoreError(f"endpoint {self.url} answered {error.code}: {detail}") from None
-        except (urllib.error.URLError, OSError) as error:
-            reason = getattr(error, "reason", error)
-            raise StoreError(f"endpoint {self.url} does not answer: {reason}") from None
+            connection.connect()
+            sock = connection.sock
+            target = parts.path or "/"
+            connection.request(method, f"{target}?{parts.query}" if parts.query else target,
+                               body=data, headers=headers)
+            response = connection.getresponse()
+            chunks = []
+            while True:
+                if deadline is not None:
+                    deadline.check()
+                    sock.settimeout(deadline.left())
+                chunk = response.read1(1 << 16)
+                if not chunk:
+                    break
+                chunks.append(chunk)
+            body = b"".join(chunks)
+        except TimeoutError:
+            if deadline is not None and deadline.passed():
+                raise deadline.error() from None
+            raise StoreError(f"endpoint {self.url} did not answer within {self.timeout} s") from None
+        except (OSError, http.client.HTTPException) as error:
+            raise StoreError(f"endpoint {self.url} does not answer: {error}") from None
+        finally:
+            connection.close()
+        if response.status >= 400:
+            lines = body.decode(errors="replace").strip().splitlines()
+            detail = lines[0] if lines else response.reason
+            if response.status == 400:
+                raise QueryError(f"endpoint {self.url} rejected the request: {detail}")
+            raise StoreError(f"endpoint {self.url} answered {response.status}: {detail}")
+        return body
 
     def _query(
         self,
@@ -266,11 +434,28 @@ class RemoteStore:
         substitutions: Mapping[str, Term] | None,
         default_graph: Sequence[ox.NamedNode] | None,
         named_graphs: Sequence[ox.NamedNode] | None,
-    ) -> bytes:
-        params = [("query", bind_values(query, substitutions or {}))]
+        name: str,
+        timeout: float | None,
+    ) -> tuple[list[str], list[Row]] | bool:
+        params = [("query", bind_values(query, substitutions or {}, name))]
         params += [("default-graph-uri", g.value) for g in default_graph or []]
         params += [("named-graph-uri", g.value) for g in named_graphs or []]
-        return self._post("query", params, "application/sparql-results+json")
+        deadline = _Deadline(name, timeout)
+        body = self._post(self.query_url, params, "application/sparql-results+json", deadline)
+        return self._results(body, name)
+
+    def _results(self, body: bytes, name: str) -> tuple[list[str], list[Row]] | bool:
+        """The rows (or the boolean) of a JSON results document."""
+        try:
+            try:
+                return _parsed(body, name)
+            except SyntaxError as error:
+                if "bnode" not in str(error):
+                    raise
+                return _parsed(_relabel_blank_nodes(body), name)
+        except (SyntaxError, ValueError) as error:
+            raise StoreError(f"endpoint {self.url} answered {name} with no SPARQL results: "
+                             f"{error}") from None
 
     def select(
         self,
@@ -279,12 +464,14 @@ class RemoteStore:
         substitutions: Mapping[str, Term] | None = None,
         default_graph: Sequence[ox.NamedNode] | None = None,
         named_graphs: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
+        isolated: bool = False,
     ) -> tuple[list[str], list[Row]]:
-        body = self._query(query, substitutions, default_graph, named_graphs)
-        result = ox.parse_query_results(body, format=ox.QueryResultsFormat.JSON)
-        if not isinstance(result, ox.QuerySolutions):
-            raise QueryError("expected a SELECT query")
-        return _rows(result)
+        result = self._query(query, substitutions, default_graph, named_graphs, name, timeout)
+        if isinstance(result, bool):
+            raise QueryError(f"{name} is not a SELECT query")
+        return result
 
     def ask(
         self,
@@ -292,28 +479,45 @@ class RemoteStore:
         *,
         substitutions: Mapping[str, Term] | None = None,
         default_graph: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
     ) -> bool:
-        body = self._query(query, substitutions, default_graph, None)
-        result = ox.parse_query_results(body, format=ox.QueryResultsFormat.JSON)
-        if not isinstance(result, ox.QueryBoolean):
-            raise QueryError("expected an ASK query")
-        return bool(result)
+        result = self._query(query, substitutions, default_graph, None, name, timeout)
+        if not isinstance(result, bool):
+            raise QueryError(f"{name} is not an ASK query")
+        return result
 
     def insert(self, quads: Sequence[ox.Quad]) -> None:
         if quads:
-            self._post("update", [("update", insert_data(quads))], "*/*")
+            self._post(self.update_url, [("update", insert_data(quads))], "*/*")
 
     def drop_graph(self, graph: ox.NamedNode) -> None:
-        self._post("update", [("update", f"DROP SILENT GRAPH {graph}")], "*/*")
+        self._post(self.update_url, [("update", f"DROP SILENT GRAPH {graph}")], "*/*")
 
     def graphs(self) -> list[ox.NamedNode]:
-        _, rows = self.select("SELECT DISTINCT ?g WHERE { GRAPH ?g { } }")
+        _, rows = self.select("SELECT DISTINCT ?g WHERE { GRAPH ?g { } }", name="the graph list")
         found = [row["g"] for row in rows if isinstance(row.get("g"), ox.NamedNode)]
+        if not found:  # a server that lists no graph for an empty pattern (Virtuoso): scan
+            _, rows = self.select("SELECT DISTINCT ?g WHERE { GRAPH ?g { ?s ?p ?o } }",
+                                  name="the graph list")
+            found = [row["g"] for row in rows if isinstance(row.get("g"), ox.NamedNode)]
         return sorted((g for g in found if isinstance(g, ox.NamedNode)), key=lambda g: g.value)
 
     def dump(self, fmt: ox.RdfFormat) -> bytes:
-        request = urllib.request.Request(f"{self.url}/store", headers={"Accept": fmt.media_type})
-        return self._send(request)
+        body = self._post(self.query_url, [("query", _DUMP)], "application/sparql-results+json")
+        result = self._results(body, "the dump")
+        if isinstance(result, bool):
+            raise StoreError(f"endpoint {self.url} answered the dump with a boolean")
+        quads = []
+        for row in result[1]:
+            g, s, p, o = row.get("g"), row.get("s"), row.get("p"), row.get("o")
+            if not isinstance(s, ox.NamedNode | ox.BlankNode | ox.Triple) or o is None:
+                continue
+            if not isinstance(p, ox.NamedNode):
+                continue
+            graph = g if isinstance(g, ox.NamedNode | ox.BlankNode) else ox.DefaultGraph()
+            quads.append(ox.Quad(s, p, o, graph))
+        return ox.serialize(quads, format=fmt) or b""
 
     def close(self) -> None:
         pass

@@ -1,4 +1,5 @@
-"""Shared fixtures: world models on every backend, including a real ``oxigraph serve``."""
+"""Shared fixtures: world models on every backend, including a real ``oxigraph serve`` (one per
+session) and, where it is installed, a Virtuoso Open Source server (a second SPARQL 1.1 server)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import socket
 import subprocess
 import sys
 import time
+import urllib.parse
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
@@ -32,6 +34,29 @@ def _free_port() -> int:
         return port
 
 
+def _wait_for(url: str, process: subprocess.Popen[bytes], seconds: float, what: str,
+              log: Path | None = None) -> None:
+    """Wait until ``url`` answers an ASK, or fail naming ``what`` (and its log's tail)."""
+    deadline = time.monotonic() + seconds
+    ask = urllib.parse.urlencode({"query": "ASK {}"})
+    while True:
+        try:
+            urllib.request.urlopen(f"{url}?{ask}", timeout=1).read()
+            return
+        except OSError:
+            if process.poll() is not None or time.monotonic() > deadline:
+                process.kill()
+                tail = log.read_text(errors="replace")[-2000:] if log and log.is_file() else ""
+                pytest.fail(f"{what} did not start: {tail}")
+            time.sleep(0.1)
+
+
+def clear_endpoint(update_url: str) -> None:
+    """Remove every graph of a test endpoint (``DROP ALL``)."""
+    data = urllib.parse.urlencode({"update": "DROP ALL"}).encode()
+    urllib.request.urlopen(urllib.request.Request(update_url, data=data), timeout=30).read()
+
+
 @pytest.fixture(scope="session")
 def oxigraph_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     """An ``oxigraph serve`` on 127.0.0.1 for the whole session; yields its URL."""
@@ -40,25 +65,89 @@ def oxigraph_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
         pytest.fail("the oxigraph server binary is missing: pip install 'oxigraph>=0.5.8,<0.6'")
     port = _free_port()
     location = tmp_path_factory.mktemp("oxigraph")
-    process = subprocess.Popen(
-        [binary, "serve", "--location", str(location), "--bind", f"127.0.0.1:{port}"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-    )
+    log = location.parent / "oxigraph.log"
+    with log.open("wb") as out:
+        process = subprocess.Popen(
+            [binary, "serve", "--location", str(location), "--bind", f"127.0.0.1:{port}"],
+            stdout=subprocess.DEVNULL, stderr=out,
+        )
     url = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 20
-    while True:
-        try:
-            urllib.request.urlopen(f"{url}/query?query=ASK%7B%7D", timeout=1).read()
-            break
-        except OSError:
-            if process.poll() is not None or time.monotonic() > deadline:
-                err = process.stderr.read().decode() if process.stderr else ""
-                process.kill()
-                pytest.fail(f"oxigraph serve did not start: {err}")
-            time.sleep(0.1)
+    _wait_for(f"{url}/query", process, 20, "oxigraph serve", log)
     yield url
     process.terminate()
     process.wait(timeout=10)
+
+
+@pytest.fixture
+def endpoint(oxigraph_server: str) -> str:
+    """The session's ``oxigraph serve``, emptied for this test."""
+    clear_endpoint(f"{oxigraph_server}/update")
+    return oxigraph_server
+
+
+_VIRTUOSO_INI = """\
+[Database]
+DatabaseFile = {folder}/virtuoso.db
+ErrorLogFile = {folder}/virtuoso.log
+LockFile = {folder}/virtuoso.lck
+TransactionFile = {folder}/virtuoso.trx
+xa_persistent_file = {folder}/virtuoso.pxa
+Striping = 0
+TempStorage = TempDatabase
+
+[TempDatabase]
+DatabaseFile = {folder}/virtuoso-temp.db
+TransactionFile = {folder}/virtuoso-temp.trx
+
+[Parameters]
+ServerPort = 127.0.0.1:{sql_port}
+DisableUnixSocket = 1
+ServerThreads = 10
+CheckpointInterval = 0
+NumberOfBuffers = 10000
+MaxDirtyBuffers = 6000
+DirsAllowed = .
+CaseMode = 2
+
+[HTTPServer]
+ServerPort = 127.0.0.1:{http_port}
+ServerRoot = {folder}
+ServerThreads = 10
+EnabledDavVSP = 0
+
+[SPARQL]
+ResultSetMaxRows = 1000000
+MaxQueryExecutionTime = 60
+"""
+
+
+@pytest.fixture(scope="session")
+def virtuoso_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """A Virtuoso Open Source server on free ports with a fresh database folder; yields its
+    SPARQL endpoint (``…/sparql``, queries and updates alike). Skipped if Virtuoso is not
+    installed."""
+    binary = shutil.which("virtuoso-t")
+    isql = shutil.which("isql-vt")
+    if binary is None or isql is None:
+        pytest.skip("Virtuoso Open Source is not installed (Debian: apt-get install "
+                    "virtuoso-opensource-7-bin, as .ci/run does)")
+    folder = tmp_path_factory.mktemp("virtuoso")
+    sql_port, http_port = _free_port(), _free_port()
+    ini = folder / "virtuoso.ini"
+    ini.write_text(_VIRTUOSO_INI.format(folder=folder, sql_port=sql_port, http_port=http_port))
+    process = subprocess.Popen([binary, "+foreground", "+configfile", str(ini)], cwd=folder,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    url = f"http://127.0.0.1:{http_port}/sparql"
+    try:
+        _wait_for(url, process, 90, "Virtuoso", folder / "virtuoso.log")
+        # a new database lets the anonymous SPARQL user read only; the tests write too
+        subprocess.run([isql, f"127.0.0.1:{sql_port}", "dba", "dba",
+                        'exec=grant SPARQL_UPDATE to "SPARQL";'],
+                       check=True, capture_output=True, timeout=60)
+        yield url
+    finally:
+        process.terminate()
+        process.wait(timeout=30)
 
 
 @pytest.fixture(params=["memory", "disk", "remote"])
@@ -69,10 +158,17 @@ def wm(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[WorldModel]:
     elif request.param == "disk":
         model = WorldModel(path=tmp_path / "store")
     else:
-        url = request.getfixturevalue("oxigraph_server")
-        data = b"update=DROP%20ALL"
-        urllib.request.urlopen(urllib.request.Request(f"{url}/update", data=data)).read()
-        model = WorldModel(endpoint=url)
+        model = WorldModel(endpoint=request.getfixturevalue("endpoint"))
+    yield model
+    model.close()
+
+
+@pytest.fixture(params=["memory", "remote"])
+def any_wm(request: pytest.FixtureRequest) -> Iterator[WorldModel]:
+    """An empty world model on the embedded store and on the endpoint (for the slower tests
+    that run whole tasks; the on-disk store runs the same code as the one in memory)."""
+    remote = request.param == "remote"
+    model = WorldModel(endpoint=request.getfixturevalue("endpoint")) if remote else WorldModel()
     yield model
     model.close()
 

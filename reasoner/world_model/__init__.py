@@ -29,13 +29,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from reasoner.errors import StoreError
+from reasoner.errors import InputError, StoreError
 from reasoner.world_model.frames import Frames
 from reasoner.world_model.hypotheses import Hypotheses
 from reasoner.world_model.measurements import Measurements
-from reasoner.world_model.session import open_backend, query_text
+from reasoner.world_model.session import DEFAULT_QUERY_TIMEOUT, open_backend, query_text
 
-__all__ = ["WorldModel", "open_world_model", "query_text"]
+__all__ = ["DEFAULT_QUERY_TIMEOUT", "WorldModel", "open_world_model", "query_text"]
 
 
 class WorldModel(Hypotheses, Measurements, Frames):
@@ -46,6 +46,9 @@ class WorldModel(Hypotheses, Measurements, Frames):
         endpoint: URL of a SPARQL 1.1 endpoint instead of an embedded store.
         max_extent: measurements farther than this from the robot base (m) are rejected.
         load_ontology: load the ontology and skill descriptions unless they are there already.
+        query_timeout: the time bound of every query in seconds (default
+            ``DEFAULT_QUERY_TIMEOUT``, 10 s; None for none). A query past it raises a
+            :class:`~reasoner.errors.QueryError` naming the query file and the bound.
     """
 
     def __init__(
@@ -55,19 +58,25 @@ class WorldModel(Hypotheses, Measurements, Frames):
         endpoint: str | None = None,
         max_extent: float = 10.0,
         load_ontology: bool = True,
+        query_timeout: float | None = DEFAULT_QUERY_TIMEOUT,
     ) -> None:
+        if query_timeout is not None and not query_timeout > 0:
+            raise InputError(f"query_timeout must be a positive number of seconds, not "
+                             f"{query_timeout}")
         super().__init__(open_backend(path, endpoint))
+        self.query_timeout = query_timeout
         self.max_extent = max_extent
         if load_ontology:
             self.ensure_ontology()
 
 
 def open_world_model(
-    store: str | Path | None = None, endpoint: str | None = None
+    store: str | Path | None = None, endpoint: str | None = None, *,
+    query_timeout: float | None = DEFAULT_QUERY_TIMEOUT,
 ) -> WorldModel:
     """Open the world model a CLI user asked for (``--store PATH`` or ``--endpoint URL``)."""
     try:
-        return WorldModel(path=store, endpoint=endpoint)
+        return WorldModel(path=store, endpoint=endpoint, query_timeout=query_timeout)
     except StoreError:
         raise
     except OSError as error:

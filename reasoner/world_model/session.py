@@ -39,16 +39,25 @@ def open_backend(path: str | Path | None = None, endpoint: str | None = None) ->
     return RemoteStore(endpoint) if endpoint else LocalStore(path)
 
 
+DEFAULT_QUERY_TIMEOUT = 10.0
+"""Seconds a query may run (``WorldModel(query_timeout=…)``): a decision's queries take
+milliseconds, so this only stops a query that has gone wrong, or a user's that asks too much."""
+
+
 class Session:
     """Queries and writes on one store; the base of every part of the world model.
 
     Subclasses that cache what they read extend :meth:`_forget`, which runs after every write
     through :meth:`insert` (whose quads may change anything).
+
+    Attributes:
+        query_timeout: the time bound of every query, in seconds (None: unbounded).
     """
 
     def __init__(self, backend: Backend) -> None:
         self._backend = backend
         self._counters: dict[tuple[str, str], int] = {}
+        self.query_timeout: float | None = DEFAULT_QUERY_TIMEOUT
 
     def __enter__(self) -> Self:
         return self
@@ -75,11 +84,17 @@ class Session:
         default_graph: Sequence[NamedNode] | None = None,
         named_graphs: Sequence[NamedNode] | None = None,
     ) -> list[Row]:
-        """Run a SELECT query given by name (a shipped ``.rq``) or as text; return its rows."""
-        text = query_text(query) if query.startswith("select_") and "\n" not in query else query
+        """Run a SELECT query given by name (a shipped ``.rq``) or as text; return its rows.
+
+        The query is bounded by :attr:`query_timeout`; past it, a
+        :class:`~reasoner.errors.QueryError` names the query file and the bound.
+        """
+        shipped = query.startswith("select_") and "\n" not in query
+        text = query_text(query) if shipped else query
+        name = (query if query.endswith(".rq") else f"{query}.rq") if shipped else "the query"
         return self._backend.select(
             text, substitutions=substitutions, default_graph=default_graph,
-            named_graphs=named_graphs,
+            named_graphs=named_graphs, name=name, timeout=self.query_timeout,
         )[1]
 
     def run_query(
@@ -89,20 +104,27 @@ class Session:
         *,
         default_graph: Sequence[NamedNode] | None = None,
         named_graphs: Sequence[NamedNode] | None = None,
+        name: str = "the query",
     ) -> tuple[list[str], list[Row]]:
         """Run a user's SELECT query (its text, e.g. an ``examples/*.rq`` file).
 
         Inputs are bound by ``substitutions`` (never by formatting them into the text), and the
         graphs it reads are chosen by ``default_graph`` and ``named_graphs``: the store's default
         graph is not the union of the named graphs, so pass ``graphs()`` as both to let a
-        query read everything, as ``hypograph query`` does.
+        query read everything, as ``hypograph query`` does. ``name`` (the file's name) names
+        the query in errors.
+
+        The query is bounded by :attr:`query_timeout`, and the caller gets the error at that
+        bound whatever the query does (on the embedded store it runs in a worker thread, which
+        pyoxigraph cannot interrupt: it is abandoned, and stops when it next yields a row).
 
         Returns:
             The query's variable names, in its SELECT order, and its rows (unbound variables
             are missing from a row).
 
         Raises:
-            QueryError: a syntax error, a failed evaluation, or a query that is not a SELECT.
+            QueryError: a syntax error, a failed evaluation, a query that is not a SELECT, an
+                input the query cannot bind, or a query that ran past its time bound.
 
         Example:
             >>> from reasoner.world_model import WorldModel
@@ -116,7 +138,7 @@ class Session:
         """
         return self._backend.select(
             text, substitutions=substitutions, default_graph=default_graph,
-            named_graphs=named_graphs,
+            named_graphs=named_graphs, name=name, timeout=self.query_timeout, isolated=True,
         )
 
     def ask(
@@ -126,8 +148,9 @@ class Session:
         *,
         default_graph: Sequence[NamedNode] | None = None,
     ) -> bool:
-        """Run an ASK query given as text."""
-        return self._backend.ask(query, substitutions=substitutions, default_graph=default_graph)
+        """Run an ASK query given as text (bounded by :attr:`query_timeout`)."""
+        return self._backend.ask(query, substitutions=substitutions, default_graph=default_graph,
+                                 name="the ASK query", timeout=self.query_timeout)
 
     def graphs(self) -> list[NamedNode]:
         """The named graphs in the store."""
@@ -140,7 +163,8 @@ class Session:
     def quad_count(self) -> int:
         """How many quads the store holds, in all its graphs."""
         _, rows = self.run_query("SELECT (COUNT(*) AS ?n) WHERE {\n"
-                                 "  { ?s ?p ?o } UNION { GRAPH ?g { ?s ?p ?o } }\n}")
+                                 "  { ?s ?p ?o } UNION { GRAPH ?g { ?s ?p ?o } }\n}",
+                                 name="the quad count")
         return integer(rows[0], "n")
 
     def dump(self, fmt: ox.RdfFormat = ox.RdfFormat.TRIG) -> bytes:

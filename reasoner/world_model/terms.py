@@ -70,8 +70,13 @@ def flag(row: Row, key: str) -> bool:
 
 
 def now() -> Literal:
-    """The current time as an ``xsd:dateTime`` literal (UTC)."""
-    return Literal(dt.datetime.now(dt.UTC).isoformat(), datatype=XSD_DATETIME)
+    """The current time as an ``xsd:dateTime`` literal (UTC), to the millisecond.
+
+    OWL reasoners (HermiT) reject a finer ``xsd:dateTime``, so the microseconds Python has are
+    cut: ``2024-05-01T12:00:00.123+00:00``.
+    """
+    stamp = dt.datetime.now(dt.UTC).isoformat(timespec="milliseconds")
+    return Literal(stamp, datatype=XSD_DATETIME)
 
 
 def in_graph(quads: Iterable[Quad], graph: NamedNode) -> list[Quad]:

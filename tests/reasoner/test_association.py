@@ -24,8 +24,10 @@ def _task(wm: WorldModel, heights: list[float], *, radial: float = 0.08) -> ox.N
     return task
 
 
-def test_two_ambiguous_detections_give_a_family_of_two_hypotheses_with_predictions() -> None:
-    wm = WorldModel()
+def test_two_ambiguous_detections_give_a_family_of_two_hypotheses_with_predictions(
+    any_wm: WorldModel,
+) -> None:
+    wm = any_wm
     task = _task(wm, [0.465, 0.665])
     outcome = Associator(wm, "three_truss").associate(task)
     assert outcome.consistent and len(outcome.hypotheses) == 2
@@ -43,8 +45,9 @@ def test_two_ambiguous_detections_give_a_family_of_two_hypotheses_with_predictio
     assert [wm.associations(h) for h in outcome.hypotheses] == [r.associations for r in outcome.records]
 
 
-def test_hitting_the_hypothesis_bound_warns_and_names_it(caplog: pytest.LogCaptureFixture) -> None:
-    wm = WorldModel()
+def test_hitting_the_hypothesis_bound_warns_and_names_it(any_wm: WorldModel,
+                                                        caplog: pytest.LogCaptureFixture) -> None:
+    wm = any_wm
     task = _task(wm, [0.465, 0.665])
     with caplog.at_level(logging.WARNING, logger="hypograph"):
         outcome = Associator(wm, "three_truss", max_hypotheses=1).associate(task)
@@ -52,8 +55,10 @@ def test_hitting_the_hypothesis_bound_warns_and_names_it(caplog: pytest.LogCaptu
     assert "bound of 1 hypotheses (max_hypotheses)" in caplog.text
 
 
-def test_evidence_that_rules_out_every_matching_gives_no_consistent_hypothesis() -> None:
-    wm = WorldModel()
+def test_evidence_that_rules_out_every_matching_gives_no_consistent_hypothesis(
+    any_wm: WorldModel,
+) -> None:
+    wm = any_wm
     task = _task(wm, [])
     # a targeted look saw nothing where truss1 must be, whatever the matching: no hypothesis
     wm.write_execution(task, ExecutionRecord(skill=SKILL_B, looked=(0.25, 0.50), empty=[(0.25, 0.50)],

@@ -15,8 +15,8 @@ from tests.reasoner.fake_world import FakeTruss, FakeWorld
 EXAMPLES = Path(__file__).parents[2] / "examples"
 
 
-def _run(world: FakeWorld, model: str = "three_truss") -> tuple[WorldModel, TaskOutcome]:
-    wm = WorldModel()
+def _run(wm: WorldModel, world: FakeWorld, model: str = "three_truss"
+         ) -> tuple[WorldModel, TaskOutcome]:
     plant = wm.load_plant(model)
     wm.set_plant_pose(plant, [0.95, 0.0])
     task = wm.start_task(plant)
@@ -24,8 +24,8 @@ def _run(world: FakeWorld, model: str = "three_truss") -> tuple[WorldModel, Task
     return wm, outcome
 
 
-def _run_with(world: FakeWorld, **options: float) -> tuple[WorldModel, TaskOutcome]:
-    wm = WorldModel()
+def _run_with(wm: WorldModel, world: FakeWorld, **options: float
+              ) -> tuple[WorldModel, TaskOutcome]:
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
     task = wm.start_task(plant)
@@ -39,48 +39,48 @@ def _concluded(wm: WorldModel, outcome: TaskOutcome) -> dict[str, float]:
             for d, t in wm.associations(outcome.concluded).items()}
 
 
-def test_all_trusses_visible_concludes_after_skill_a_alone() -> None:
+def test_all_trusses_visible_concludes_after_skill_a_alone(any_wm: WorldModel) -> None:
     world = FakeWorld([FakeTruss((0.87, 0, 0.36)), FakeTruss((0.87, 0, 0.58)),
                        FakeTruss((0.87, 0, 0.80))])
-    wm, outcome = _run(world)
+    wm, outcome = _run(any_wm, world)
     assert outcome.status == "done" and world.calls == ["scan"]
     assert _concluded(wm, outcome) == {"truss1": 0.36, "truss2": 0.58, "truss3": 0.80}
 
 
-def test_lowest_truss_hidden_is_found_by_skill_b_at_the_predicted_height() -> None:
+def test_lowest_truss_hidden_is_found_by_skill_b_at_the_predicted_height(any_wm: WorldModel) -> None:
     world = FakeWorld([FakeTruss((0.87, 0, 0.36), hidden_from_front=True),
                        FakeTruss((0.87, 0, 0.58)), FakeTruss((0.87, 0, 0.80))])
-    wm, outcome = _run(world)
+    wm, outcome = _run(any_wm, world)
     assert outcome.status == "done" and world.calls == ["scan", "look_around"]
     assert _concluded(wm, outcome) == {"truss1": 0.36, "truss2": 0.58, "truss3": 0.80}
     states = [h.state for h in wm.hypotheses(outcome.task)]
     assert states == ["superseded", "confirmed"]
 
 
-def test_unreachable_skill_b_ends_undetermined_not_in_an_exception() -> None:
+def test_unreachable_skill_b_ends_undetermined_not_in_an_exception(any_wm: WorldModel) -> None:
     world = FakeWorld([FakeTruss((0.87, 0, 0.36), hidden_from_front=True),
                        FakeTruss((0.87, 0, 0.58)), FakeTruss((0.87, 0, 0.80))], reachable=False)
-    wm, outcome = _run(world)
+    wm, outcome = _run(any_wm, world)
     assert outcome.status == "undetermined" and outcome.concluded is None
     (execution,) = [e for e in wm.executions(outcome.task) if "unreachable_viewpoint" in e.events]
     assert execution.reached == 0
     assert [h.state for h in wm.hypotheses(outcome.task)] == ["open"]
 
 
-def test_an_extra_truss_beside_the_plant_is_an_outlier_and_the_task_concludes() -> None:
+def test_an_extra_truss_beside_the_plant_is_an_outlier_and_the_task_concludes(any_wm: WorldModel) -> None:
     world = FakeWorld([FakeTruss((0.87, 0, 0.36)), FakeTruss((0.87, 0, 0.58)),
                        FakeTruss((0.95, 0.22, 0.68)), FakeTruss((0.87, 0, 0.80))])
-    wm, outcome = _run(world)
+    wm, outcome = _run(any_wm, world)
     assert outcome.status == "done"
     assert _concluded(wm, outcome) == {"truss1": 0.36, "truss2": 0.58, "truss3": 0.80}
     assert len(wm.outliers(outcome.concluded)) == 1  # type: ignore[arg-type]
 
 
-def test_an_empty_look_refutes_a_hypothesis_and_the_provenance_query_says_why() -> None:
+def test_an_empty_look_refutes_a_hypothesis_and_the_provenance_query_says_why(any_wm: WorldModel) -> None:
     # 0.465 and 0.665 fit both (truss1, truss2) and (truss2, truss3); truss3 is hidden
     world = FakeWorld([FakeTruss((0.87, 0, 0.465)), FakeTruss((0.87, 0, 0.665)),
                        FakeTruss((0.87, 0, 0.90), hidden_from_front=True)])
-    wm, outcome = _run(world)
+    wm, outcome = _run(any_wm, world)
     assert outcome.status == "done"
     assert _concluded(wm, outcome) == {"truss1": 0.465, "truss2": 0.665, "truss3": 0.90}
     refuted = [h for h in wm.hypotheses(outcome.task) if h.state == "refuted"]
@@ -97,13 +97,13 @@ def test_an_empty_look_refutes_a_hypothesis_and_the_provenance_query_says_why() 
     assert float(row["zMax"].value) < 0.465
 
 
-def test_a_look_whose_upper_viewpoint_is_out_of_reach_refutes_nothing_above_what_it_saw() -> None:
+def test_a_look_whose_upper_viewpoint_is_out_of_reach_refutes_nothing_above_what_it_saw(any_wm: WorldModel) -> None:
     # as above, but the arm reaches no higher than 0.29 m: the look for truss1 under the second
     # hypothesis (predicted at 0.28-0.305 m) covers only its lower part, and the look for truss3
     # reaches no viewpoint at all; neither is evidence against anything it did not see
     world = FakeWorld([FakeTruss((0.87, 0, 0.465)), FakeTruss((0.87, 0, 0.665)),
                        FakeTruss((0.87, 0, 0.90), hidden_from_front=True)], reach_up_to=0.29)
-    wm, outcome = _run(world)
+    wm, outcome = _run(any_wm, world)
     assert world.calls == ["scan", "look_around", "look_around"]
     assert outcome.status == "undetermined"
     assert [h.state for h in wm.hypotheses(outcome.task)] == ["open", "open"]
@@ -111,21 +111,21 @@ def test_a_look_whose_upper_viewpoint_is_out_of_reach_refutes_nothing_above_what
     assert empty == [pytest.approx((0.28, 0.29))]
 
 
-def test_a_four_truss_plant_runs_with_no_code_change() -> None:
+def test_a_four_truss_plant_runs_with_no_code_change(any_wm: WorldModel) -> None:
     world = FakeWorld([FakeTruss((0.87, 0, 0.30)), FakeTruss((0.87, 0, 0.50)),
                        FakeTruss((0.87, 0, 0.70), hidden_from_front=True),
                        FakeTruss((0.87, 0, 0.90))])
-    wm, outcome = _run(world, "four_truss")
+    wm, outcome = _run(any_wm, world, "four_truss")
     assert outcome.status == "done"
     assert _concluded(wm, outcome) == {"truss1": 0.30, "truss2": 0.50, "truss3": 0.70, "truss4": 0.90}
 
 
 @pytest.mark.parametrize("hidden", [(0,), (1,), (0, 2)])
-def test_every_decision_is_recorded_with_its_rules_and_status(hidden: tuple[int, ...]) -> None:
+def test_every_decision_is_recorded_with_its_rules_and_status(any_wm: WorldModel, hidden: tuple[int, ...]) -> None:
     heights = (0.36, 0.58, 0.80)
     world = FakeWorld([FakeTruss((0.87, 0, z), hidden_from_front=i in hidden)
                        for i, z in enumerate(heights)])
-    wm, outcome = _run(world)
+    wm, outcome = _run(any_wm, world)
     rows = wm.select("""PREFIX hg: <https://w3id.org/hypograph/core#>
         SELECT ?task ?decision ?status WHERE { GRAPH ?g {
           ?decision a hg:Decision ; hg:partOfTask ?task ; hg:status ?status ; hg:ruleFile "decide.lp" } }""",
@@ -138,11 +138,11 @@ def test_every_decision_is_recorded_with_its_rules_and_status(hidden: tuple[int,
     assert outcome.status == "done"
 
 
-def test_skill_configuration_comes_from_the_plant_model() -> None:
+def test_skill_configuration_comes_from_the_plant_model(any_wm: WorldModel) -> None:
     from reasoner.skill_request import look_request, scan_request
     from tests.conftest import DATA
 
-    wm = WorldModel()
+    wm = any_wm
     by_capability = {s.capability: s for s in wm.skills()}
     cases = (("three_truss", 0.30, 1.10, (6, 10)), (DATA / "five_truss.ttl", 0.20, 1.25, None))
     for model, low, high, tomatoes in cases:
@@ -168,12 +168,12 @@ AMBIGUOUS = [FakeTruss((0.87, 0, 0.465)), FakeTruss((0.87, 0, 0.665)),
     ids=["hypothesis-bound", "time-bound"],
 )
 def test_a_family_cut_short_by_a_bound_is_recorded_and_never_concluded_from(
-    bounds: dict[str, float], incomplete: str
+    any_wm: WorldModel, bounds: dict[str, float], incomplete: str
 ) -> None:
     # the scan fits two matchings: with one hypothesis allowed, or no time to prove the optimum,
     # the family is incomplete, and the look that would have told them apart is not even made
     world = FakeWorld(list(AMBIGUOUS))
-    wm = WorldModel()
+    wm = any_wm
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
     task = wm.start_task(plant)
@@ -194,9 +194,9 @@ def test_a_family_cut_short_by_a_bound_is_recorded_and_never_concluded_from(
     assert f"undetermined(cut_short({incomplete}))" in atoms
 
 
-def test_a_decision_past_its_time_bound_ends_the_task_undetermined_and_says_so() -> None:
+def test_a_decision_past_its_time_bound_ends_the_task_undetermined_and_says_so(any_wm: WorldModel) -> None:
     world = FakeWorld(list(AMBIGUOUS))
-    wm, outcome = _run_with(world, solve_timeout=1e-9)
+    wm, outcome = _run_with(any_wm, world, solve_timeout=1e-9)
     assert outcome.status == "undetermined" and world.calls == []
     assert outcome.reason == "rules/decide.lp ran past its time bound of 1e-09 s"
     (status,) = [r["status"].value for r in wm.select(
@@ -206,8 +206,8 @@ def test_a_decision_past_its_time_bound_ends_the_task_undetermined_and_says_so()
     assert status == "undetermined"
 
 
-def test_the_bounds_come_from_the_world_model_unless_the_caller_sets_them() -> None:
-    wm = WorldModel()
+def test_the_bounds_come_from_the_world_model_unless_the_caller_sets_them(any_wm: WorldModel) -> None:
+    wm = any_wm
     plant = wm.load_plant("three_truss")
     assert (QueryMachine(wm, plant, {}).max_hypotheses, QueryMachine(wm, plant, {}).solve_timeout) \
         == (32, 5.0)
@@ -220,3 +220,14 @@ def test_the_bounds_come_from_the_world_model_unless_the_caller_sets_them() -> N
     machine = QueryMachine(wm, plant, {})
     assert (machine.max_hypotheses, machine.solve_timeout) == (4, 0.5)
     assert QueryMachine(wm, plant, {}, max_hypotheses=8).max_hypotheses == 8
+
+
+def test_a_task_stopped_by_the_decision_bound_is_recorded_undetermined() -> None:
+    world = FakeWorld(list(AMBIGUOUS))
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    task = wm.start_task(plant)
+    outcome = QueryMachine(wm, plant, world.executors(), max_decisions=2).run(task)  # type: ignore[arg-type]
+    assert outcome.status == "undetermined" and outcome.reason == "the decision bound was reached"
+    assert [t.status for t in wm.tasks(task)] == ["undetermined"]

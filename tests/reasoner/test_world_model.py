@@ -174,3 +174,9 @@ def test_dump_holds_the_named_graphs_and_parses(wm: WorldModel) -> None:
     assert wm.prior_graph("three_truss") in graphs
     assert any(isinstance(g, ox.NamedNode) and "/execution/" in g.value for g in graphs)
     assert HG.TrussDetection in {q.object for q in dataset}
+
+
+def test_dump_holds_every_quad_of_the_store(wm: WorldModel) -> None:
+    _scene(wm)
+    for fmt in (ox.RdfFormat.TRIG, ox.RdfFormat.N_QUADS):
+        assert len(ox.Dataset(ox.parse(wm.dump(fmt), format=fmt))) == wm.quad_count()

@@ -3,7 +3,9 @@ lands in and which nodes it names."""
 
 from __future__ import annotations
 
+import datetime as dt
 import math
+import re
 
 import pyoxigraph as ox
 import pytest
@@ -30,6 +32,7 @@ from reasoner.world_model.hypotheses import (
     refutation_quads,
 )
 from reasoner.world_model.measurements import check_execution, execution_quads
+from reasoner.world_model.terms import now
 
 RUN = "https://w3id.org/hypograph/run/t0"
 TASK = NamedNode(RUN)
@@ -147,3 +150,12 @@ def test_the_plant_pose_is_one_connection_from_the_robot_frame_in_the_localisati
 def test_a_non_finite_plant_pose_is_rejected() -> None:
     with pytest.raises(MeasurementError):
         pose_values([math.nan, 0.0], 0.0)
+
+
+def test_timestamps_are_utc_xsd_datetimes_to_the_millisecond() -> None:
+    # HermiT rejects a finer xsd:dateTime, and the OWL check of a whole world model with it
+    stamp = now()
+    assert stamp.datatype == XSD_DATETIME
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}\+00:00", stamp.value), stamp.value
+    parsed = dt.datetime.fromisoformat(stamp.value)
+    assert abs((dt.datetime.now(dt.UTC) - parsed).total_seconds()) < 60
