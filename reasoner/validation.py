@@ -375,7 +375,13 @@ def owl_violations(quads: list[ox.Quad]) -> list[str]:
         raise InputError("the OWL consistency check needs Java (install a JRE, or use --no-owl)")
     import owlready2
 
-    graph = _ontology_graph() + _rdflib_graph(quads)
+    # rdflib would rewrite an xsd:dateTime to microseconds, which HermiT rejects: keep the
+    # lexical forms as written (the world model writes milliseconds)
+    normalize, rdflib.NORMALIZE_LITERALS = rdflib.NORMALIZE_LITERALS, False
+    try:
+        graph = _ontology_graph() + _rdflib_graph(quads)
+    finally:
+        rdflib.NORMALIZE_LITERALS = normalize
     # everything imported is merged already; owlready2 would try to download the imports
     graph.remove((None, rdflib.OWL.imports, None))
     with tempfile.TemporaryDirectory() as tmp:
