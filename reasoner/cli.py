@@ -246,7 +246,10 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _open(args: argparse.Namespace) -> WorldModel:
-    return open_world_model(store=args.store, endpoint=args.endpoint)
+    timeout = getattr(args, "query_timeout", None)
+    if timeout is None:
+        return open_world_model(store=args.store, endpoint=args.endpoint)
+    return open_world_model(store=args.store, endpoint=args.endpoint, query_timeout=timeout)
 
 
 def cmd_query(args: argparse.Namespace) -> int:
@@ -434,6 +437,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--allow-service", action="store_true",
                    help="let SERVICE clauses call other endpoints over HTTP (federation; "
                         "refused by default)")
+    p.add_argument("--query-timeout", type=_positive_seconds, metavar="S",
+                   help="stop a query that runs past S seconds, with one line naming it "
+                        "(default 10)")
     p.set_defaults(func=cmd_query)
 
     p = sub.add_parser("load", help="validate and load plant models or datasets into a store")

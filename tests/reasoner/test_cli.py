@@ -87,3 +87,13 @@ def test_user_errors_are_one_line_and_exit_1(argv: list[str], message: str, trus
     assert main(argv) == 1
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_a_query_past_its_time_bound_is_one_line_naming_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    slow = tmp_path / "slow.rq"   # a triple cross product of the ontology and the plant model
+    slow.write_text("SELECT (COUNT(*) AS ?n) WHERE { ?a ?b ?c . ?d ?e ?f . ?g ?h ?i . }")
+    assert main(["query", str(slow), "--query-timeout", "0.2"]) == 1
+    assert capsys.readouterr().err == (
+        f"hypograph: error: {slow}: the query ran past its 0.2 s time bound (query_timeout)\n")
