@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench experiment clean
+.PHONY: run test lint bench experiment mutate clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -27,6 +27,10 @@ bench: $(STAMP)
 
 experiment: $(STAMP)
 	$(BIN)/hypograph experiment --jobs 2 --out results
+
+# Every rule load-bearing: each mutant of a rule must fail a test (tools/rule_mutation.py).
+mutate: $(STAMP)
+	$(BIN)/python tools/rule_mutation.py --jobs 2
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info .pytest_cache .mypy_cache .ruff_cache

@@ -2,11 +2,14 @@
 
 Data is found relative to the code, never relative to the current directory. In a source checkout
 (or an editable install) ``ontology/`` and ``rules/`` sit beside the packages; in a wheel they are
-installed under ``reasoner/_data/``.
+installed under ``reasoner/_data/``. The environment variable ``HYPOGRAPH_RULES`` names another
+folder of rule files to use instead (read at each call: ``tools/rule_mutation.py`` runs the tests
+on mutated copies of ``rules/`` this way).
 """
 
 from __future__ import annotations
 
+import os
 from functools import cache
 from pathlib import Path
 
@@ -29,16 +32,21 @@ def ontology_dir() -> Path:
 
 
 def rules_dir() -> Path:
-    """The folder of the clingo rule files."""
-    return _data_root("rules")
+    """The folder of the clingo rule files: ``$HYPOGRAPH_RULES`` if set, else the shipped one."""
+    override = os.environ.get("HYPOGRAPH_RULES")
+    return Path(override) if override else _data_root("rules")
+
+
+def rule_file(name: str) -> Path:
+    """The path of rule file ``name`` (with or without ``.lp``) in :func:`rules_dir`."""
+    return _rule_file(rules_dir(), name)
 
 
 @cache
-def rule_file(name: str) -> Path:
-    """The path of rule file ``name`` (with or without ``.lp``)."""
-    path = rules_dir() / (name if name.endswith(".lp") else f"{name}.lp")
+def _rule_file(folder: Path, name: str) -> Path:
+    path = folder / (name if name.endswith(".lp") else f"{name}.lp")
     if not path.is_file():
-        raise InputError(f"no rule file {path.name!r} in {rules_dir()}")
+        raise InputError(f"no rule file {path.name!r} in {folder}")
     return path
 
 

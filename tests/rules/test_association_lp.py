@@ -2,12 +2,25 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
 from clingo import Function
 from rule_cases import answer, answers, case_text, run
 
 from reasoner.resources import rule_file
 from reasoner.rule_engine import Value, atoms, fact, parse_facts, solve
+
+ONE_TRUSS_40_140 = (
+    "truss(t1, 1). abs_range(t1, 300, 450). radial_range(t1, 40, 140). tolerance(20). "
+)
+SPACED_ONLY = (   # absolute ranges too wide to matter: only the spacings constrain
+    "truss(t1, 1). truss(t2, 2). truss(t3, 3). abs_range(t1, 0, 2000). abs_range(t2, 0, 2000). "
+    "abs_range(t3, 0, 2000). spacing(t1, t2, 180, 280). spacing(t2, t3, 180, 280). "
+    "tolerance(20). "
+)
 
 # (plant, facts, expected optimal answer sets over assign/2 and outlier/1)
 CASES = [
@@ -143,6 +156,41 @@ CASES = [
         {answer("assign(d1,t1)")},
         id="tolerance-widens-the-range",
     ),
+    # The distance from the stem axis: radial_range 40-140 widened by the tolerance to 20-160.
+    pytest.param(None, ONE_TRUSS_40_140 + "detection(d1, 400, 19).", {answer("outlier(d1)")},
+                 id="closer-to-the-stem-axis-than-the-radial-range-is-no-truss"),
+    pytest.param(None, ONE_TRUSS_40_140 + "detection(d1, 400, 25).", {answer("assign(d1,t1)")},
+                 id="tolerance-widens-the-radial-range-towards-the-stem"),
+    pytest.param(None, ONE_TRUSS_40_140 + "detection(d1, 400, 155).", {answer("assign(d1,t1)")},
+                 id="tolerance-widens-the-radial-range-away-from-the-stem"),
+    # The spacing between neighbours, 180-280, gets twice the tolerance between two measured
+    # heights: 140-320.
+    pytest.param(
+        None,
+        SPACED_ONLY + "detection(d1, 500, 0). detection(d2, 900, 0).",
+        {answer("assign(d1,t1) assign(d2,t3)")},
+        id="detections-400mm-apart-are-too-far-for-neighbours-and-skip-one-truss",
+    ),
+    pytest.param(
+        None,
+        SPACED_ONLY + "detection(d1, 500, 0). detection(d2, 650, 0).",
+        {answer("assign(d1,t1) assign(d2,t2)"), answer("assign(d1,t2) assign(d2,t3)")},
+        id="tolerance-lets-neighbours-hang-closer-than-the-spacing",
+    ),
+    pytest.param(
+        None,
+        SPACED_ONLY + "detection(d1, 500, 0). detection(d2, 810, 0).",
+        {answer("assign(d1,t1) assign(d2,t2)"), answer("assign(d1,t2) assign(d2,t3)")},
+        id="tolerance-lets-neighbours-hang-farther-apart-than-the-spacing",
+    ),
+    pytest.param(
+        None,
+        "truss(t1, 1). truss(t2, 2). abs_range(t1, 300, 800). abs_range(t2, 300, 800). "
+        "tolerance(20). detection(d1, 500, 0). detection(d2, 490, 0).",
+        {answer("assign(d1,t1) assign(d2,t2)"), answer("assign(d1,t2) assign(d2,t1)")},
+        # 10 mm out of order is within the tolerance: either may be the lower truss
+        id="without-spacings-the-order-holds-up-to-the-tolerance",
+    ),
 ]
 
 
@@ -151,6 +199,25 @@ def test_optimal_matchings(plant: str | None, facts: str, expected: set[frozense
     result = run("association", plant, facts, optimal_only=True)
     assert result.exhausted
     assert answers(result, "assign", "outlier") == expected
+
+
+def test_spacings_that_form_a_cycle_still_ground(tmp_path: Path) -> None:
+    # A broken model says t2 hangs above t1 and t1 above t2. geometry.lp sums spacings only up
+    # the ranks, so grounding ends (here: neither detection fits) instead of summing round the
+    # cycle for ever. In a clingo process of its own, as a grounding that never ends cannot be
+    # interrupted.
+    facts = tmp_path / "cycle.lp"
+    facts.write_text(
+        "truss(t1, 1). truss(t2, 2). abs_range(t1, 300, 450). abs_range(t2, 480, 730). "
+        "spacing(t1, t2, 180, 280). spacing(t2, t1, 180, 280). tolerance(20). "
+        "detection(d1, 400, 0). detection(d2, 600, 0)."
+    )
+    done = subprocess.run(
+        [sys.executable, "-m", "clingo", str(rule_file("association")), str(facts),
+         "--opt-mode=optN", "0"],
+        capture_output=True, text=True, timeout=10, check=False,
+    )
+    assert "OPTIMUM FOUND" in done.stdout, done.stderr
 
 
 def test_shows_only_its_outputs() -> None:
