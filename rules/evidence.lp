@@ -1,8 +1,9 @@
 % evidence.lp - when a range lies inside a region the camera looked at: stated once.
 %
 % A library part, #included by association.lp (a matching may not leave a truss missing where a
-% look saw nothing), hypotheses.lp (such a hypothesis is refuted) and skill_plan.lp (a look is not
-% repeated where one was already aimed). No #show of its own; lengths in millimetres.
+% look saw nothing) and hypotheses.lp (such a hypothesis is refuted; and a look is not repeated
+% where one was already aimed: looked_at/2, which skill_plan.lp reads). No #show of its own;
+% lengths in millimetres.
 %
 % Input
 %   range_lo(X, V)            one lower bound of the range of X (the range starts at the largest;
