@@ -269,6 +269,16 @@ def solve(
     )
 
 
+def clingo_application(arguments: Sequence[str]) -> int:
+    """Run the stock clingo application (as the ``clingo`` binary would) on ``arguments``;
+    returns clingo's exit code (10 satisfiable, 20 unsatisfiable, 30 optimum found)."""
+    from clingo.__main__ import PyClingoApplication
+    from clingo.application import clingo_main
+
+    code: int = clingo_main(PyClingoApplication(), list(arguments))  # type: ignore[no-untyped-call]
+    return code
+
+
 def parse_facts(text: str) -> list[clingo.Symbol]:
     """The atoms of a text of facts (``#include`` allowed), in clingo's order.
 
