@@ -64,17 +64,28 @@ def _store_options(parser: argparse.ArgumentParser, *, creates: bool = True) -> 
 # --- argument types: each check fails as "argument --X: <what is wrong>" -------------------
 
 
-def _natural(what: str) -> Callable[[str], int]:
+def _natural(what: str, *, least: int = 0) -> Callable[[str], int]:
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-        if value < 0:
-            raise argparse.ArgumentTypeError(f"{value} is negative: {what}")
+        if value < least:
+            raise argparse.ArgumentTypeError(
+                f"{value} is negative: {what}" if least == 0 else f"{value} is not at least {least}")
         return value
 
     return parse
+
+
+def _positive_seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not 0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"{text} is not a positive, finite number of seconds")
+    return value
 
 
 def _width(text: str) -> int:
@@ -386,26 +397,6 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return experiment.cmd_experiment(args)
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} is not at least 1")
-    return value
-
-
-def _positive_seconds(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
-    if not 0 < value < float("inf"):
-        raise argparse.ArgumentTypeError(f"{text} is not a positive, finite number of seconds")
-    return value
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="hypograph",
@@ -473,7 +464,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the robot or agent that runs the task (default: the user on this host, "
                         "<https://w3id.org/hypograph/agent/USER@HOST>); starting a task abandons "
                         "the agent's unfinished tasks on the plant whose runs are gone")
-    p.add_argument("--max-hypotheses", type=_positive_int, metavar="N",
+    p.add_argument("--max-hypotheses", type=_natural("", least=1), metavar="N",
                    help="at most N hypotheses per family; a family with more is incomplete and "
                         "the task ends undetermined (default: the world model's "
                         "hg:ReasoningBounds, else 32)")
