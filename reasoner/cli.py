@@ -8,6 +8,7 @@
     hypograph report [--store P | --endpoint URL] [--task IRI] [--json]   a stored task's report
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
     hypograph experiment [--situations …] [--episodes N] [--jobs J] [--out DIR]
+    hypograph rules FILE.lp… [clingo options]                             the stock clingo
 
 User errors print one line on stderr (``hypograph: error: …``) and exit with status 1, or 2 for
 bad arguments; nothing prints a traceback (an unexpected exception is one line too, naming itself
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import importlib.metadata
 import io
 import json
 import os
@@ -28,12 +30,13 @@ import sys
 import urllib.parse
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import pyoxigraph as ox
 
 from reasoner.errors import HypographError, InputError, QueryError, SkillError
-from reasoner.resources import plant_model_path
+from reasoner.resources import example_queries, example_query, plant_model_path
+from reasoner.rule_engine import clingo_application
 from reasoner.store import Row
 from reasoner.validation import validate_file
 from reasoner.vocabulary import PLANT_BASE, PREFIXES, RUN_BASE, plant_base, plant_iri
@@ -45,8 +48,26 @@ IMAGE_WIDTHS = (16, 1280)
 the command line does not import (it loads the simulator only for its jobs)."""
 
 
+class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Shows an option's default after its help when it has one worth showing.
+
+    A flag (default False) and an option whose default is None (its help says in words what
+    happens without it) get no ``(default: …)``; every other default is printed from the parser
+    itself, so the help cannot drift from the code.
+    """
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default is None or action.default is False or "%(default)" in (action.help or ""):
+            return action.help
+        return super()._get_help_string(action)
+
+
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line, like every other error of hypograph."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", _HelpFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"hypograph: error: {message} (see {self.prog} --help)\n")
@@ -55,7 +76,8 @@ class _Parser(argparse.ArgumentParser):
 def _store_options(parser: argparse.ArgumentParser, *, creates: bool = True) -> None:
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--store", metavar="PATH",
-                       help="on-disk store folder (created if missing)" if creates else
+                       help="on-disk store folder (created if missing; default: an in-memory "
+                       "store)" if creates else
                        "on-disk store folder (must exist: this command only reads)")
     where.add_argument("--endpoint", metavar="URL", type=_endpoint,
                        help="SPARQL 1.1 endpoint, e.g. http://127.0.0.1:7878")
@@ -263,8 +285,16 @@ def _open(args: argparse.Namespace) -> WorldModel:
     return open_world_model(store=args.store, endpoint=args.endpoint, query_timeout=timeout)
 
 
+def _query_path(args: argparse.Namespace) -> Path:
+    """The query file of ``hypograph query``: FILE.rq, or ``--example NAME``."""
+    if (args.file is None) == (args.example is None):
+        raise InputError("query needs a query file FILE.rq or --example NAME (not both); the "
+                         f"examples: {', '.join(example_queries()) or 'none'}")
+    return Path(args.file) if args.file is not None else example_query(args.example)
+
+
 def cmd_query(args: argparse.Namespace) -> int:
-    path = Path(args.file)
+    path = _query_path(args)
     if not path.is_file():
         raise InputError(f"{path}: no such query file")
     try:
@@ -397,16 +427,28 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return experiment.cmd_experiment(args)
 
 
+def cmd_rules(args: argparse.Namespace) -> int:
+    return clingo_application(args.arguments)
+
+
+def _version() -> str:
+    try:
+        return importlib.metadata.version("hypograph")
+    except importlib.metadata.PackageNotFoundError:  # run from a source tree never installed
+        return "(not installed)"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="hypograph",
         description="Knowledge-driven active perception with multiple hypotheses in an RDF world model.",
     )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("validate", help="check plant models: syntax, SHACL shapes, coherence, OWL "
                                         "consistency")
-    p.add_argument("files", nargs="+", metavar="FILE.ttl")
+    p.add_argument("files", nargs="+", metavar="FILE.ttl", help="plant models (Turtle)")
     p.add_argument("--no-owl", action="store_true", help="skip the OWL check (HermiT needs Java)")
     base = p.add_mutually_exclusive_group()
     base.add_argument("--plant", help="check as plant NAME would be loaded (default: file stem)")
@@ -414,7 +456,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_validate)
 
     p = sub.add_parser("query", help="run a SPARQL query file against a world model")
-    p.add_argument("file", metavar="FILE.rq")
+    p.add_argument("file", metavar="FILE.rq", nargs="?", help="the SPARQL query (or --example)")
+    p.add_argument("--example", metavar="NAME",
+                   help="run a shipped example query instead of a file: "
+                        f"{', '.join(example_queries())}")
     _store_options(p, creates=False)
     p.add_argument("--plant", type=_plant_name, help="bind ?plant (and ?prior) to this plant")
     p.add_argument("--model", action="append", metavar="MODEL",
@@ -434,7 +479,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_query)
 
     p = sub.add_parser("load", help="validate and load plant models or datasets into a store")
-    p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument("files", nargs="+", metavar="FILE",
+                   help="plant models (.ttl) or datasets (.trig, .nq); all are loaded or none")
     _store_options(p)
     p.add_argument("--plant", help="plant name for a single model file (default: file stem)")
     p.set_defaults(func=cmd_load)
@@ -442,22 +488,25 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("dump", help="print the whole store with its named graphs")
     _store_options(p, creates=False)
     p.add_argument("--format", choices=["trig", "nquads"], default="trig")
-    p.add_argument("-o", "--output", metavar="FILE")
+    p.add_argument("-o", "--output", metavar="FILE", help="write to FILE (default: stdout)")
     p.set_defaults(func=cmd_dump)
 
     p = sub.add_parser("run", help="run one episode of the active-perception task")
-    p.add_argument("--scenario", metavar="FILE", help="scenario TOML (default: situation 2.1)")
+    p.add_argument("--scenario", metavar="FILE",
+                   help="scenario TOML, or a shipped situation by name (1, 2.1, …, 4: the "
+                        "paper's situations; default: 2.1)")
     p.add_argument("--episode", type=_natural("episodes are numbered from 0"), default=0,
-                   help="episode index (from 0; its seed is the scenario's seed + index)")
-    p.add_argument("--seed", type=_natural("a seed is a non-negative integer"),
-                   help="override the scenario's seed (a non-negative integer)")
+                   metavar="I", help="episode index, from 0; its seed is the scenario's seed + I")
+    p.add_argument("--seed", type=_natural("a seed is a non-negative integer"), metavar="S",
+                   help="override the episode's seed, a non-negative integer (default: the "
+                        "scenario's seed + episode)")
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     _store_options(p)
     p.add_argument("--gui", action="store_true", help="show the pybullet GUI")
     p.add_argument("--save-images", metavar="DIR", help="save every camera image as PNG")
     p.add_argument("--width", type=_width, default=320,
                    help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} "
-                        "(height = 3/4; default 320)")
+                        "(height = 3/4)")
     p.add_argument("--plant", type=_plant_name,
                    help="plant name in the world model (default: the scenario's prior)")
     p.add_argument("--agent", metavar="IRI", type=_iri,
@@ -481,30 +530,46 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("sim", help="run one skill alone on one episode of a scenario")
-    p.add_argument("--scenario", metavar="FILE", required=True)
-    p.add_argument("--skill", choices=["A", "B"], default="A")
-    p.add_argument("--episode", type=_natural("episodes are numbered from 0"), default=0)
-    p.add_argument("--seed", type=_natural("a seed is a non-negative integer"))
-    p.add_argument("--json", action="store_true")
-    p.add_argument("--gui", action="store_true")
-    p.add_argument("--save-images", metavar="DIR")
+    p.add_argument("--scenario", metavar="FILE", required=True,
+                   help="scenario TOML, or a shipped situation by name (2.1, …)")
+    p.add_argument("--skill", choices=["A", "B"], default="A",
+                   help="A: scan the region; B: look around one truss")
+    p.add_argument("--episode", type=_natural("episodes are numbered from 0"), default=0,
+                   metavar="I", help="episode index, from 0; its seed is the scenario's seed + I")
+    p.add_argument("--seed", type=_natural("a seed is a non-negative integer"), metavar="S",
+                   help="override the episode's seed (default: the scenario's seed + episode)")
+    p.add_argument("--json", action="store_true",
+                   help="print the detections and the ground truth as one JSON object")
+    p.add_argument("--gui", action="store_true", help="show the pybullet GUI")
+    p.add_argument("--save-images", metavar="DIR", help="save every camera image as PNG")
     p.add_argument("--width", type=_width, default=320,
-                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (default 320)")
+                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (height = 3/4)")
     p.add_argument("--truss", help="Skill B: the model truss to look for (default: the lowest)")
     p.set_defaults(func=cmd_sim)
 
     p = sub.add_parser("experiment", help="reproduce the paper's Table I and Fig. 9")
     p.add_argument("--situations", help="comma-separated situation names (default: all)")
-    p.add_argument("--episodes", type=int, help="episodes per situation (default: the paper's)")
-    p.add_argument("--jobs", type=int, default=2)
-    p.add_argument("--out", default="results", metavar="DIR")
+    p.add_argument("--episodes", type=_natural("", least=1), metavar="N",
+                   help="episodes per situation (default: the paper's numbers of tests)")
+    p.add_argument("--jobs", type=_natural("", least=1), default=2, metavar="J",
+                   help="episodes run in parallel, one process each")
+    p.add_argument("--out", default="results", metavar="DIR",
+                   help="folder for episodes.jsonl, table1.md/.csv and the figures")
     p.add_argument("--quick", action="store_true", help="3 episodes per situation, small images")
     p.add_argument("--width", type=_width, default=320,
-                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (default 320)")
+                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (height = 3/4)")
     p.add_argument("--design-time-perception", action="store_true",
                    help="perception as configured at design time (the paper's): do not split "
                         "clusters by the model's tomatoes per truss")
     p.set_defaults(func=cmd_experiment)
+
+    # No options of its own (no prefix characters): every argument, dashes included, is clingo's.
+    p = sub.add_parser("rules", prefix_chars="\0", add_help=False,
+                       help="the stock clingo application, to run rule files from a shell "
+                            "(hypograph rules --help: clingo's options)")
+    p.add_argument("arguments", nargs=argparse.REMAINDER, metavar="CLINGO_ARGUMENT",
+                   help="rule and facts files, clingo options")
+    p.set_defaults(func=cmd_rules)
     return parser
 
 

@@ -1,8 +1,8 @@
-"""Where the data files (ontology, plant models, rules, queries) live.
+"""Where the data files (ontology, plant models, rules, queries, example queries) live.
 
 Data is found relative to the code, never relative to the current directory. In a source checkout
-(or an editable install) ``ontology/`` and ``rules/`` sit beside the packages; in a wheel they are
-installed under ``reasoner/_data/``. The environment variable ``HYPOGRAPH_RULES`` names another
+(or an editable install) ``ontology/``, ``rules/`` and ``examples/`` sit beside the packages; in a
+wheel they are installed under ``reasoner/_data/``. The environment variable ``HYPOGRAPH_RULES`` names another
 folder of rule files to use instead (read at each call: ``tools/rule_mutation.py`` runs the tests
 on mutated copies of ``rules/`` this way).
 """
@@ -53,6 +53,25 @@ def _rule_file(folder: Path, name: str) -> Path:
 def queries_dir() -> Path:
     """The folder of the SPARQL queries run by the :mod:`reasoner.world_model` package."""
     return _PACKAGE / "world_model" / "queries"
+
+
+def example_queries() -> dict[str, Path]:
+    """The example queries a user runs with ``hypograph query --example NAME``, by name."""
+    return {p.stem: p for p in sorted(_data_root("examples").glob("*.rq"))}
+
+
+def example_query(name: str) -> Path:
+    """The example query ``name`` (with or without ``.rq``).
+
+    Raises:
+        InputError: if there is no such example, listing the ones there are.
+    """
+    examples = example_queries()
+    path = examples.get(name.removesuffix(".rq"))
+    if path is None:
+        known = ", ".join(examples) or "none"
+        raise InputError(f"no example query {name!r} (the examples: {known})")
+    return path
 
 
 def plant_models() -> dict[str, Path]:

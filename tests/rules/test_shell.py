@@ -1,4 +1,4 @@
-"""Each rule file runs from a shell on an example facts file, with the venv's ``clingo``."""
+"""Each rule file runs from a shell on an example facts file, with ``hypograph-clingo``."""
 
 from __future__ import annotations
 
