@@ -1,9 +1,9 @@
 """The ``hypograph`` command line.
 
     hypograph validate FILE.ttl…            syntax + SHACL + OWL consistency, every violation listed
-    hypograph query FILE.rq [--store P | --endpoint URL] [--plant NAME] [--format table|json|csv]
+    hypograph query FILE.rq [--store P | --endpoint URL] [--plant NAME] [--format table|json|csv|tsv|xml]
     hypograph load FILE… --store PATH       plant models (.ttl), or datasets (.trig, .nq)
-    hypograph dump --store PATH [--format trig|nquads]
+    hypograph dump --store PATH [--format trig|nquads|jsonld]
     hypograph run [--scenario FILE] [--episode I] [--seed S] [--json] …   one episode
     hypograph report [--store P | --endpoint URL] [--task IRI] [--json]   a stored task's report
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
@@ -20,10 +20,7 @@ of creating an empty one, and ``query`` refuses ``SERVICE`` (federation) unless 
 from __future__ import annotations
 
 import argparse
-import csv
 import importlib.metadata
-import io
-import json
 import os
 import re
 import sys
@@ -166,17 +163,16 @@ def _cell(term: object, full: bool) -> str:
     return "" if term is None else str(term)
 
 
-def format_rows(names: Sequence[str], rows: Sequence[Row], fmt: str, full: bool = False) -> str:
-    """Render query results as an aligned table, JSON (list of objects) or CSV."""
+RESULTS_FORMATS = {"json": ox.QueryResultsFormat.JSON, "csv": ox.QueryResultsFormat.CSV,
+                   "tsv": ox.QueryResultsFormat.TSV, "xml": ox.QueryResultsFormat.XML}
+"""``query --format``: the SPARQL 1.1 results formats, written by pyoxigraph (``table`` is ours)."""
+DUMP_FORMATS = {"trig": ox.RdfFormat.TRIG, "nquads": ox.RdfFormat.N_QUADS,
+                "jsonld": ox.RdfFormat.JSON_LD}
+
+
+def format_rows(names: Sequence[str], rows: Sequence[Row], full: bool = False) -> str:
+    """Render query results as an aligned table, for people (IRIs abbreviated unless ``full``)."""
     cells = [[_cell(row.get(n), full) for n in names] for row in rows]
-    if fmt == "json":
-        return json.dumps([dict(zip(names, c, strict=True)) for c in cells], indent=2)
-    if fmt == "csv":
-        out = io.StringIO()
-        writer = csv.writer(out, lineterminator="\n")
-        writer.writerow(names)
-        writer.writerows(cells)
-        return out.getvalue().rstrip("\n")
     widths = [max([len(n), *(len(c[i]) for c in cells)]) for i, n in enumerate(names)]
     line = "  ".join(n.ljust(w) for n, w in zip(names, widths, strict=True))
     rule = "  ".join("-" * w for w in widths)
@@ -324,16 +320,22 @@ def cmd_query(args: argparse.Namespace) -> int:
         default = [ox.NamedNode(g) for g in args.graph] if args.graph else graphs
         failure = None
         try:
-            names, rows = wm.run_query(
-                text, substitutions, default_graph=default, named_graphs=graphs
-            )
+            if args.format == "table":
+                names, rows = wm.run_query(
+                    text, substitutions, default_graph=default, named_graphs=graphs
+                )
+                output = format_rows(names, rows, args.full_iris) + "\n"
+            else:
+                output = wm.query_results(text, RESULTS_FORMATS[args.format], substitutions,
+                                          default_graph=default, named_graphs=graphs).decode()
+                output += "" if output.endswith("\n") else "\n"
         except QueryError as error:
             failure = f"{path}: {error}"
         except (OSError, RuntimeError, ValueError) as error:  # e.g. an allowed SERVICE failed
             failure = f"{path}: query failed: {error}"
         if failure is not None:  # raised here, so the failed query's results go first
             raise QueryError(failure)
-        print(format_rows(names, rows, args.format, args.full_iris))
+        sys.stdout.write(output)
     return 0
 
 
@@ -376,7 +378,7 @@ def cmd_load(args: argparse.Namespace) -> int:
 
 
 def cmd_dump(args: argparse.Namespace) -> int:
-    fmt = {"trig": ox.RdfFormat.TRIG, "nquads": ox.RdfFormat.N_QUADS}[args.format]
+    fmt = DUMP_FORMATS[args.format]
     output = Path(args.output) if args.output else None
     if output is not None:
         folder = output.parent
@@ -468,8 +470,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="bind another input: VALUE an <IRI> or a literal")
     p.add_argument("--graph", action="append", metavar="IRI", type=_iri,
                    help="default graph (repeatable; default: the union of all named graphs)")
-    p.add_argument("--format", choices=["table", "json", "csv"], default="table")
-    p.add_argument("--full-iris", action="store_true", help="print IRIs unabbreviated")
+    p.add_argument("--format", choices=["table", *RESULTS_FORMATS], default="table",
+                   help="table (for people, the default) or a SPARQL 1.1 results format: json, "
+                        "csv, tsv, xml (full IRIs, typed literals)")
+    p.add_argument("--full-iris", action="store_true", help="print IRIs unabbreviated in a table")
     p.add_argument("--allow-service", action="store_true",
                    help="let SERVICE clauses call other endpoints over HTTP (federation; "
                         "refused by default)")
@@ -487,7 +491,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("dump", help="print the whole store with its named graphs")
     _store_options(p, creates=False)
-    p.add_argument("--format", choices=["trig", "nquads"], default="trig")
+    p.add_argument("--format", choices=list(DUMP_FORMATS), default="trig",
+                   help="trig (with prefixes, the default), nquads or jsonld")
     p.add_argument("-o", "--output", metavar="FILE", help="write to FILE (default: stdout)")
     p.set_defaults(func=cmd_dump)
 

@@ -74,6 +74,24 @@ class Backend(Protocol):
         """Run a SELECT query; return its variable names and its rows."""
         ...
 
+    def select_serialized(
+        self,
+        query: str,
+        fmt: ox.QueryResultsFormat,
+        *,
+        substitutions: Mapping[str, Term] | None = None,
+        default_graph: Sequence[ox.NamedNode] | None = None,
+        named_graphs: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
+    ) -> bytes:
+        """Run a SELECT query; return its results in a SPARQL 1.1 results format.
+
+        Written by pyoxigraph's serializer on every backend, so the same data gives the same
+        document locally and remotely (blank node labels aside).
+        """
+        ...
+
     def ask(
         self,
         query: str,
@@ -98,8 +116,9 @@ class Backend(Protocol):
         """The named graphs in the store."""
         ...
 
-    def dump(self, fmt: ox.RdfFormat) -> bytes:
-        """The whole dataset, serialised (TriG or N-Quads)."""
+    def dump(self, fmt: ox.RdfFormat, *, prefixes: Mapping[str, str] | None = None) -> bytes:
+        """The whole dataset, serialised (TriG, N-Quads or JSON-LD); ``prefixes`` shorten the
+        IRIs of the formats that have prefixes (TriG)."""
         ...
 
     def close(self) -> None:
@@ -223,6 +242,33 @@ class LocalStore:
             return _in_worker(work, deadline, stop)
         return work()
 
+    def select_serialized(
+        self,
+        query: str,
+        fmt: ox.QueryResultsFormat,
+        *,
+        substitutions: Mapping[str, Term] | None = None,
+        default_graph: Sequence[ox.NamedNode] | None = None,
+        named_graphs: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
+    ) -> bytes:
+        # the serializer reads every solution in one call: bounded by the worker thread only
+        deadline = _Deadline(name, timeout)
+
+        def work() -> bytes:
+            result = self._run(query, substitutions, default_graph, named_graphs, name)
+            if not isinstance(result, ox.QuerySolutions):
+                raise QueryError(f"{name} is not a SELECT query")
+            try:
+                return _serialized(result, fmt)
+            except (RuntimeError, ValueError, OSError) as error:  # raised while evaluating
+                raise QueryError(f"query failed: {error}") from None
+
+        if timeout is not None:
+            return _in_worker(work, deadline, threading.Event())
+        return work()
+
     def ask(
         self,
         query: str,
@@ -289,8 +335,8 @@ class LocalStore:
             key=lambda g: g.value,
         )
 
-    def dump(self, fmt: ox.RdfFormat) -> bytes:
-        data = self._store.dump(format=fmt)
+    def dump(self, fmt: ox.RdfFormat, *, prefixes: Mapping[str, str] | None = None) -> bytes:
+        data = self._store.dump(format=fmt, prefixes=dict(prefixes or {}))
         return data if data is not None else b""
 
     def close(self) -> None:
@@ -327,12 +373,19 @@ _DUMP = """SELECT ?g ?s ?p ?o WHERE {
 }"""
 
 
-def _parsed(body: bytes, name: str) -> tuple[list[str], list[Row]] | bool:
+def _serialized(solutions: ox.QuerySolutions, fmt: ox.QueryResultsFormat) -> bytes:
+    data = solutions.serialize(format=fmt)
+    return data if data is not None else b""
+
+
+def _parsed(body: bytes, name: str,
+            read: Callable[[ox.QuerySolutions], _T]) -> _T | bool:
+    """The boolean of a JSON results document, or ``read`` of its solutions."""
     result = ox.parse_query_results(body, format=ox.QueryResultsFormat.JSON)
     if isinstance(result, ox.QueryBoolean):
         return bool(result)
     if isinstance(result, ox.QuerySolutions):
-        return _rows(result)
+        return read(result)
     raise QueryError(f"{name} is not a SELECT or ASK query")
 
 
@@ -436,23 +489,24 @@ class RemoteStore:
         named_graphs: Sequence[ox.NamedNode] | None,
         name: str,
         timeout: float | None,
-    ) -> tuple[list[str], list[Row]] | bool:
+    ) -> bytes:
+        """The endpoint's JSON results document for ``query``."""
         params = [("query", bind_values(query, substitutions or {}, name))]
         params += [("default-graph-uri", g.value) for g in default_graph or []]
         params += [("named-graph-uri", g.value) for g in named_graphs or []]
         deadline = _Deadline(name, timeout)
-        body = self._post(self.query_url, params, "application/sparql-results+json", deadline)
-        return self._results(body, name)
+        return self._post(self.query_url, params, "application/sparql-results+json", deadline)
 
-    def _results(self, body: bytes, name: str) -> tuple[list[str], list[Row]] | bool:
-        """The rows (or the boolean) of a JSON results document."""
+    def _results(self, body: bytes, name: str,
+                 read: Callable[[ox.QuerySolutions], _T]) -> _T | bool:
+        """The boolean of a JSON results document, or ``read`` of its solutions."""
         try:
             try:
-                return _parsed(body, name)
+                return _parsed(body, name, read)
             except SyntaxError as error:
                 if "bnode" not in str(error):
                     raise
-                return _parsed(_relabel_blank_nodes(body), name)
+                return _parsed(_relabel_blank_nodes(body), name, read)
         except (SyntaxError, ValueError) as error:
             raise StoreError(f"endpoint {self.url} answered {name} with no SPARQL results: "
                              f"{error}") from None
@@ -468,7 +522,27 @@ class RemoteStore:
         timeout: float | None = None,
         isolated: bool = False,
     ) -> tuple[list[str], list[Row]]:
-        result = self._query(query, substitutions, default_graph, named_graphs, name, timeout)
+        body = self._query(query, substitutions, default_graph, named_graphs, name, timeout)
+        result = self._results(body, name, _rows)
+        if isinstance(result, bool):
+            raise QueryError(f"{name} is not a SELECT query")
+        return result
+
+    def select_serialized(
+        self,
+        query: str,
+        fmt: ox.QueryResultsFormat,
+        *,
+        substitutions: Mapping[str, Term] | None = None,
+        default_graph: Sequence[ox.NamedNode] | None = None,
+        named_graphs: Sequence[ox.NamedNode] | None = None,
+        name: str = "the query",
+        timeout: float | None = None,
+    ) -> bytes:
+        # asked for JSON whatever the format and written again by pyoxigraph: every endpoint
+        # then gives the document the embedded store gives
+        body = self._query(query, substitutions, default_graph, named_graphs, name, timeout)
+        result = self._results(body, name, lambda solutions: _serialized(solutions, fmt))
         if isinstance(result, bool):
             raise QueryError(f"{name} is not a SELECT query")
         return result
@@ -482,7 +556,8 @@ class RemoteStore:
         name: str = "the query",
         timeout: float | None = None,
     ) -> bool:
-        result = self._query(query, substitutions, default_graph, None, name, timeout)
+        body = self._query(query, substitutions, default_graph, None, name, timeout)
+        result = self._results(body, name, _rows)
         if not isinstance(result, bool):
             raise QueryError(f"{name} is not an ASK query")
         return result
@@ -503,9 +578,9 @@ class RemoteStore:
             found = [row["g"] for row in rows if isinstance(row.get("g"), ox.NamedNode)]
         return sorted((g for g in found if isinstance(g, ox.NamedNode)), key=lambda g: g.value)
 
-    def dump(self, fmt: ox.RdfFormat) -> bytes:
+    def dump(self, fmt: ox.RdfFormat, *, prefixes: Mapping[str, str] | None = None) -> bytes:
         body = self._post(self.query_url, [("query", _DUMP)], "application/sparql-results+json")
-        result = self._results(body, "the dump")
+        result = self._results(body, "the dump", _rows)
         if isinstance(result, bool):
             raise StoreError(f"endpoint {self.url} answered the dump with a boolean")
         quads = []
@@ -517,7 +592,7 @@ class RemoteStore:
                 continue
             graph = g if isinstance(g, ox.NamedNode | ox.BlankNode) else ox.DefaultGraph()
             quads.append(ox.Quad(s, p, o, graph))
-        return ox.serialize(quads, format=fmt) or b""
+        return ox.serialize(quads, format=fmt, prefixes=dict(prefixes or {})) or b""
 
     def close(self) -> None:
         pass

@@ -20,6 +20,7 @@ from pyoxigraph import NamedNode, Quad
 from reasoner.errors import InputError, QueryError
 from reasoner.resources import queries_dir
 from reasoner.store import Backend, LocalStore, RemoteStore, Row, Term
+from reasoner.vocabulary import PREFIXES
 from reasoner.world_model.terms import integer
 
 
@@ -141,6 +142,32 @@ class Session:
             named_graphs=named_graphs, name=name, timeout=self.query_timeout, isolated=True,
         )
 
+    def query_results(
+        self,
+        text: str,
+        fmt: ox.QueryResultsFormat,
+        substitutions: Mapping[str, Term] | None = None,
+        *,
+        default_graph: Sequence[NamedNode] | None = None,
+        named_graphs: Sequence[NamedNode] | None = None,
+        name: str = "the query",
+    ) -> bytes:
+        """Run a user's SELECT query as :meth:`run_query` does; return the SPARQL 1.1 results
+        document in ``fmt`` (JSON, XML, CSV or TSV), as pyoxigraph writes it on every store.
+
+        Example:
+            >>> from reasoner.world_model import WorldModel
+            >>> wm = WorldModel()
+            >>> print(wm.query_results("SELECT ?n WHERE { BIND(1 AS ?n) }",
+            ...                        ox.QueryResultsFormat.TSV).decode(), end="")
+            ?n
+            1
+        """
+        return self._backend.select_serialized(
+            text, fmt, substitutions=substitutions, default_graph=default_graph,
+            named_graphs=named_graphs, name=name, timeout=self.query_timeout,
+        )
+
     def ask(
         self,
         query: str,
@@ -168,8 +195,9 @@ class Session:
         return integer(rows[0], "n")
 
     def dump(self, fmt: ox.RdfFormat = ox.RdfFormat.TRIG) -> bytes:
-        """The whole dataset with its named graphs (TriG or N-Quads)."""
-        return self._backend.dump(fmt)
+        """The whole dataset with its named graphs (TriG, N-Quads or JSON-LD); TriG with the
+        vocabulary's prefixes (``hg:``, ``tom:``, ``sosa:``, ``prov:``, ``xsd:``…)."""
+        return self._backend.dump(fmt, prefixes=PREFIXES)
 
     # --- writing ------------------------------------------------------------------------
 
@@ -198,10 +226,11 @@ class Session:
     # --- files ------------------------------------------------------------------------------
 
     def dataset_quads(self, path: Path) -> list[Quad]:
-        """Parse a TriG or N-Quads file (e.g. a dump) into quads, or raise naming the file."""
-        formats = {".trig": ox.RdfFormat.TRIG, ".nq": ox.RdfFormat.N_QUADS}
+        """Parse a TriG, N-Quads or JSON-LD file (e.g. a dump) into quads, or raise naming the file."""
+        formats = {".trig": ox.RdfFormat.TRIG, ".nq": ox.RdfFormat.N_QUADS,
+                   ".jsonld": ox.RdfFormat.JSON_LD}
         if path.suffix not in formats:
-            raise InputError(f"{path}: expected a .ttl plant model, .trig or .nq file")
+            raise InputError(f"{path}: expected a .ttl plant model, .trig, .nq or .jsonld file")
         try:
             quads = list(ox.parse(path=str(path), format=formats[path.suffix]))
         except SyntaxError as error:

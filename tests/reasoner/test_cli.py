@@ -45,8 +45,9 @@ def test_load_then_query_a_five_truss_plant_from_a_store(tmp_path: Path, truss_q
     assert main(["query", str(truss_query), "--store", store, "--plant", "five_truss",
                  "--format", "csv"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0] == "plant,truss,zMin,zMax"
-    assert [line.split(",")[1] for line in lines[1:]] == [f"plant:five_truss/truss{i}" for i in range(1, 6)]
+    assert lines[0] == "plant,truss,zMin,zMax"  # the SPARQL 1.1 CSV results format: full IRIs
+    assert [line.split(",")[1] for line in lines[1:]] == [
+        f"https://w3id.org/hypograph/plant/five_truss/truss{i}" for i in range(1, 6)]
 
 
 def test_query_table_on_the_default_in_memory_plant(truss_query: Path, capsys: pytest.CaptureFixture[str]) -> None:
