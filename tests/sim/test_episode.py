@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 from typing import Any
 
 import jsonschema
@@ -20,40 +21,11 @@ from sim.scenario import SCENARIO_DIR
 from skills.errors import SkillError
 from tests.conftest import DATA
 
+ROOT = Path(__file__).resolve().parents[2]
+
 WIDTH = 160
-POSITION = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
-REPORT_SCHEMA: dict[str, Any] = {   # the report of run --json; extra keys are allowed
-    "type": "object",
-    "required": ["scenario", "episode", "seed", "status", "viewpoints", "skills", "detections",
-                 "hypotheses", "conclusion", "evaluation"],
-    "properties": {
-        "scenario": {"type": "string"}, "episode": {"type": "integer"}, "seed": {"type": "integer"},
-        "status": {"enum": ["done", "undetermined"]},
-        "viewpoints": {"type": "integer", "minimum": 0},
-        "skills": {"type": "array", "items": {
-            "type": "object", "required": ["skill", "viewpoints", "events"],
-            "properties": {"skill": {"enum": ["A", "B"]}, "viewpoints": {"type": "integer"},
-                           "events": {"type": "array", "items": {"enum": [
-                               "completed", "unreachable_viewpoint", "nothing_seen", "found"]}},
-                           "truss": {"type": "string"}, "hypothesis": {"type": "string"}}}},
-        "detections": {"type": "array", "items": {
-            "type": "object", "required": ["id", "position"],
-            "properties": {"id": {"type": "string"}, "position": POSITION}}},
-        "hypotheses": {"type": "array", "items": {
-            "type": "object", "required": ["id", "state", "associations"],
-            "properties": {"id": {"type": "string"},
-                           "state": {"enum": ["open", "refuted", "confirmed"]},
-                           "associations": {"type": "object",
-                                            "additionalProperties": {"type": "string"}}}}},
-        "conclusion": {"oneOf": [{"type": "null"}, {
-            "type": "object", "required": ["hypothesis", "trusses"],
-            "properties": {"hypothesis": {"type": "string"},
-                           "trusses": {"type": "object", "additionalProperties": POSITION}}}]},
-        "evaluation": {"type": "object", "required": ["precision", "recall", "outcome"],
-                       "properties": {"precision": {"type": "number"}, "recall": {"type": "number"},
-                                      "outcome": {"enum": ["true", "undetermined", "false"]}}},
-    },
-}
+REPORT_SCHEMA: dict[str, Any] = json.loads((ROOT / "docs" / "report.schema.json").read_text())
+"""The report of run --json (extra keys are allowed): the one copy, documented in docs/report.md."""
 
 
 def _run(name: str, episode: int = 0, **kw: Any) -> dict[str, Any]:
