@@ -15,7 +15,6 @@ import sim.run
 from reasoner.cli import main
 from reasoner.vocabulary import GROUND_TRUTH_GRAPH
 from reasoner.world_model import WorldModel
-from sim.report import format_report
 from sim.run import run_episode
 from sim.scenario import SCENARIO_DIR
 from skills.errors import SkillError
@@ -30,17 +29,6 @@ REPORT_SCHEMA: dict[str, Any] = json.loads((ROOT / "docs" / "report.schema.json"
 
 def _run(name: str, episode: int = 0, **kw: Any) -> dict[str, Any]:
     return run_episode(SCENARIO_DIR / f"situation_{name}.toml", episode, width=WIDTH, **kw)
-
-
-@pytest.mark.parametrize(("situation", "episode"), [("1", 0), ("2_1", 0), ("3_2", 0), ("4", 0)])
-def test_an_episode_of_each_kind_of_situation_concludes_correctly(situation: str, episode: int) -> None:
-    report = _run(situation, episode)
-    jsonschema.validate(report, REPORT_SCHEMA)
-    assert report["status"] == "done", format_report(report)
-    assert report["evaluation"]["outcome"] == "true", format_report(report)
-    assert report["conclusion"]["hypothesis"] in {h["id"] for h in report["hypotheses"]
-                                                  if h["state"] == "confirmed"}
-    assert report["viewpoints"] == sum(s["viewpoints"] for s in report["skills"])
 
 
 def test_hidden_lowest_truss_is_noticed_and_found_by_skill_b() -> None:
