@@ -5,7 +5,8 @@
     hypograph load FILE… --store PATH       plant models (.ttl), or datasets (.trig, .nq)
     hypograph dump --store PATH [--format trig|nquads|jsonld]
     hypograph run [--scenario FILE] [--episode I] [--seed S] [--json] …   one episode
-    hypograph report [--store P | --endpoint URL] [--task IRI] [--json]   a stored task's report
+    hypograph report [--store P | --endpoint URL] [--task IRI] [--json] [--html FILE]   its report
+    hypograph graph [--store P | --endpoint URL] [--task IRI] [--out FILE.svg|.png|.html|.dot]
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
     hypograph experiment [--situations …] [--episodes N] [--jobs J] [--out DIR]
     hypograph rules FILE.lp… [clingo options]                             the stock clingo
@@ -13,7 +14,7 @@
 User errors print one line on stderr (``hypograph: error: …``) and exit with status 1, or 2 for
 bad arguments; nothing prints a traceback (an unexpected exception is one line too, naming itself
 as a bug, with status 70; ``HYPOGRAPH_TRACEBACK=1`` shows where it came from). A command that
-only reads (``query``, ``dump``, ``report``) refuses a store folder that does not exist instead
+only reads (``query``, ``dump``, ``report``, ``graph``) refuses a store folder that does not exist instead
 of creating an empty one, and ``query`` refuses ``SERVICE`` (federation) unless allowed.
 """
 
@@ -401,6 +402,25 @@ def cmd_dump(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_graph(args: argparse.Namespace) -> int:
+    from reasoner import picture
+    from reasoner.output import check_writable, write_whole
+    from reasoner.report import find_task
+
+    output = None if args.out is None else check_writable(Path(args.out))
+    fmt = "svg" if output is None else picture.picture_format(output)
+    if fmt != "dot":
+        picture.require_dot()
+    _read_store(args)
+    with _open(args) as wm:
+        data = picture.render(picture.world_picture(wm, find_task(wm, args.task)), fmt)
+    if output is None:
+        sys.stdout.write(data.decode())
+    else:
+        write_whole(output, data)
+    return 0
+
+
 # The simulator's jobs: the only place the reasoner loads sim (and so pybullet), on demand.
 
 
@@ -496,6 +516,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", metavar="FILE", help="write to FILE (default: stdout)")
     p.set_defaults(func=cmd_dump)
 
+    p = sub.add_parser("graph", help="draw a task's world model (plant model, detections, "
+                                     "hypotheses) with Graphviz, like the paper's Fig. 6")
+    _store_options(p, creates=False)
+    p.add_argument("--task", metavar="IRI", type=_iri,
+                   help="the task (default: the newest in the store)")
+    p.add_argument("--out", metavar="FILE",
+                   help="write FILE.svg, .png, .html (a page holding the SVG) or .dot (the "
+                        "source, no Graphviz needed); default: SVG on stdout")
+    p.set_defaults(func=cmd_graph)
+
     p = sub.add_parser("run", help="run one episode of the active-perception task")
     p.add_argument("--scenario", metavar="FILE",
                    help="scenario TOML, or a shipped situation by name (1, 2.1, …, 4: the "
@@ -508,7 +538,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     _store_options(p)
     p.add_argument("--gui", action="store_true", help="show the pybullet GUI")
-    p.add_argument("--save-images", metavar="DIR", help="save every camera image as PNG")
+    p.add_argument("--save-images", metavar="DIR",
+                   help="save every camera frame (RGB, 16-bit depth in mm, detections drawn, "
+                        "intrinsics and pose) in a TUM RGB-D-like layout; see docs/images.md")
+    p.add_argument("--html", metavar="FILE",
+                   help="write the episode's report as one self-contained page (frames, "
+                        "world-model picture, decisions, hypotheses, score)")
     p.add_argument("--width", type=_width, default=320,
                    help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} "
                         "(height = 3/4)")
@@ -532,6 +567,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--task", metavar="IRI", type=_iri,
                    help="the task (default: the newest in the store)")
     p.add_argument("--json", action="store_true", help="print the JSON report, as run --json")
+    p.add_argument("--html", metavar="FILE",
+                   help="also write the report as one self-contained page: frames saved by "
+                        "run --save-images, the world-model picture, the decisions")
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("sim", help="run one skill alone on one episode of a scenario")
@@ -546,7 +584,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true",
                    help="print the detections and the ground truth as one JSON object")
     p.add_argument("--gui", action="store_true", help="show the pybullet GUI")
-    p.add_argument("--save-images", metavar="DIR", help="save every camera image as PNG")
+    p.add_argument("--save-images", metavar="DIR",
+                   help="save every camera frame (RGB, 16-bit depth in mm, detections drawn, "
+                        "intrinsics and pose) in a TUM RGB-D-like layout; see docs/images.md")
     p.add_argument("--width", type=_width, default=320,
                    help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (height = 3/4)")
     p.add_argument("--truss", help="Skill B: the model truss to look for (default: the lowest)")

@@ -18,7 +18,9 @@ from pathlib import Path
 from pyoxigraph import Literal, NamedNode
 
 from reasoner.errors import QueryError
+from reasoner.output import write_whole
 from reasoner.report import Report, find_task, format_body, task_report
+from reasoner.report_page import check_page, page, stored_frames
 from reasoner.store import Row
 from reasoner.vocabulary import GROUND_TRUTH_GRAPH, local_name
 from reasoner.world_model import WorldModel, open_world_model
@@ -96,9 +98,15 @@ def build_report(wm: WorldModel, task: NamedNode) -> Report:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    """``hypograph report``: the report of a stored task, rebuilt from the world model."""
+    """``hypograph report``: the report of a stored task, rebuilt from the world model; with
+    ``--html FILE`` also its page, showing the frames its run saved (``--save-images``)."""
+    page_file = None if args.html is None else check_page(Path(args.html))
     with open_world_model(store=args.store, endpoint=args.endpoint) as wm:
-        report = build_report(wm, find_task(wm, args.task))
+        task = find_task(wm, args.task)
+        report = build_report(wm, task)
+        if page_file is not None:
+            frames, missing = stored_frames(wm, task)
+            write_whole(page_file, page(wm, task, report, frames, missing))
     print(json.dumps(report, indent=2) if args.json else format_report(report))
     return 0
 

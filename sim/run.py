@@ -25,18 +25,20 @@ from pyoxigraph import NamedNode
 from reasoner.errors import HypographError, InputError
 from reasoner.query_machine import QueryMachine
 from reasoner.report import Report
+from reasoner.report_page import check_page
 from reasoner.rig_skills import RigSkills
 from reasoner.skill_request import look_request, scan_request
 from reasoner.world_model import WorldModel, open_world_model
 from sim.camera import CameraModel
 from sim.episode import Episode
+from sim.episode_pictures import episode_frames, save_episode_frames, skill_frames, write_page
 from sim.ground_truth import ground_truth_quads
+from sim.images import save_frames
 from sim.report import build_report, format_report
 from sim.rig import Rig, RigConfig
 from sim.scenario import check_against_model, find_scenario, load_scenario
 from sim.scenario_spec import Scenario
 from sim.scoring import score_detections
-from skills.types import RGBDImage
 
 DEFAULT_SCENARIO = "situation_2_1"
 
@@ -76,7 +78,7 @@ def run_episode(
     gui: bool = False, width: int = 320, save_images: str | None = None,
     on_step: Callable[[str], None] | None = None, split_merged: bool = True,
     max_hypotheses: int | None = None, solve_timeout: float | None = None,
-    owner: NamedNode | None = None,
+    owner: NamedNode | None = None, html: str | Path | None = None,
 ) -> Report:
     """Run one episode and return its report (the JSON object of ``run --json``, plus extras).
 
@@ -84,14 +86,18 @@ def run_episode(
     without splitting clusters that hold more tomatoes than the model's trusses carry.
     ``owner`` is the agent the task is run by (the user on this host by default). A run that
     fails after its task started records the task as abandoned, with the error.
+    ``save_images`` saves every camera frame (:mod:`sim.images`) and records the files in the
+    world model; ``html`` writes the episode's report page there.
     """
     start = time.perf_counter()
     camera = CameraModel(width=width, height=width * 3 // 4)
     images = None if save_images is None else image_folder(save_images)
+    page = None if html is None else check_page(Path(html))
     setup = setup_episode(scenario_file, episode, seed, store=store, endpoint=endpoint,
                           plant=plant)
     with setup.wm as wm, Rig(setup.episode, RigConfig(camera=camera, gui=gui)) as rig:
-        skills = RigSkills(rig, keep_images=images is not None, split_merged=split_merged)
+        skills = RigSkills(rig, keep_images=images is not None or page is not None,
+                           split_merged=split_merged)
         task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}",
                              owner=owner)
         try:
@@ -115,8 +121,12 @@ def run_episode(
             "rules": round(result.timing.rules, 4),
             "association": round(result.timing.association, 4),
         }
-        if images is not None:
-            report["images"] = _save_images(images, skills.images)
+        if images is not None or page is not None:
+            frames = episode_frames(wm, task, skills.results)
+            if images is not None:
+                report["images"] = save_episode_frames(wm, images, frames)
+            if page is not None:
+                write_page(wm, task, report, frames, page)
     return report
 
 
@@ -131,10 +141,11 @@ def _abandon(wm: WorldModel, task: NamedNode, error: BaseException,
 
 
 def image_folder(path: str | Path) -> Path:
-    """The folder to save camera images in, created now, so a bad path fails before the run.
+    """The folder to save camera frames in, created now, so a bad path fails before the run.
 
     Raises:
-        InputError: if the folder cannot be created or written to.
+        InputError: if the folder cannot be created or written to, or already holds the frames
+            of an earlier run (their lists would no longer match the images).
     """
     folder = Path(path)
     try:
@@ -143,25 +154,10 @@ def image_folder(path: str | Path) -> Path:
         raise InputError(f"cannot save images to {folder}: {error.strerror or error}") from None
     if not os.access(folder, os.W_OK | os.X_OK):
         raise InputError(f"cannot save images to {folder}: the folder is not writable")
+    if (folder / "rgb.txt").exists():
+        raise InputError(f"cannot save images to {folder}: it holds the frames of an earlier "
+                         "run (rgb.txt); give an empty or new folder")
     return folder
-
-
-def _save_images(folder: Path, images: list[tuple[str, RGBDImage]]) -> list[str]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    written = []
-    try:
-        for name, image in images:
-            path = folder / f"{name}_rgb.png"
-            plt.imsave(path, image.rgb)
-            plt.imsave(folder / f"{name}_depth.png", image.depth, cmap="viridis")
-            written.append(str(path))
-    except OSError as error:
-        raise InputError(f"cannot save images to {folder}: {error.strerror or error}") from None
-    return written
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -172,7 +168,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         save_images=args.save_images,
         max_hypotheses=args.max_hypotheses, solve_timeout=args.solve_timeout,
         on_step=None if args.json else (lambda line: print(f"… {line}", file=sys.stderr)),
-        owner=NamedNode(args.agent) if args.agent else None,
+        owner=NamedNode(args.agent) if args.agent else None, html=args.html,
     )
     print(json.dumps(report, indent=2) if args.json else format_report(report))
     return 0
@@ -213,7 +209,7 @@ def cmd_sim(args: argparse.Namespace) -> int:
             "evaluation": {"precision": round(score.precision, 4), "recall": round(score.recall, 4)},
         }
         if images is not None:
-            out["images"] = _save_images(images, skills.images)
+            out["images"] = [str(f) for f in save_frames(images, skill_frames(result))]
     if args.json:
         print(json.dumps(out, indent=2))
     else:
