@@ -63,10 +63,10 @@ CASES = [
     ),
     pytest.param(
         "three_truss",
-        "tomato_range(truss1, 6, 10). tomato_range(truss2, 6, 10). tomato_range(truss3, 6, 10). "
-        "tomato_tolerance(2). detection(d1, 420, 80). tomatoes(d1, 16). "
-        "detection(d2, 625, 80). tomatoes(d2, 8). detection(d3, 890, 80). tomatoes(d3, 11).",
-        # 16 tomatoes are two trusses merged into one cluster; 11 is within the tolerance
+        "detection(d1, 420, 80). tomatoes(d1, 16). "
+        "detection(d2, 625, 80). tomatoes(d2, 8). detection(d3, 890, 80). tomatoes(d3, 12).",
+        # a truss of the model carries 6-10 tomatoes: 16 are two trusses merged into one
+        # cluster; 12 is within the tomato tolerance (2, a tomato tracked twice)
         {answer("assign(d2,truss2) assign(d3,truss3) outlier(d1)")},
         id="cluster-with-more-tomatoes-than-a-truss-carries-is-an-outlier",
     ),
@@ -98,15 +98,16 @@ CASES = [
     ),
     pytest.param(
         "four_truss",
-        "detection(d1, 375, 80). detection(d2, 605, 80). detection(d3, 835, 80). "
-        "detection(d4, 1065, 80).",
+        "detection(d1, 320, 80). detection(d2, 520, 80). detection(d3, 720, 80). "
+        "detection(d4, 920, 80).",
         {answer("assign(d1,truss1) assign(d2,truss2) assign(d3,truss3) assign(d4,truss4)")},
         id="four-truss-plant-all-seen",
     ),
     pytest.param(
         "four_truss",
-        "detection(d1, 700, 80). detection(d2, 930, 80).",
-        {
+        "detection(d1, 600, 80). detection(d2, 800, 80).",
+        {   # 600 is in the windows of truss2 (410-620) and truss3 (570-850), 800 in truss3's
+            # and truss4's (730-1080), 200 apart: one spacing (160-240)
             answer("assign(d1,truss2) assign(d2,truss3)"),
             answer("assign(d1,truss3) assign(d2,truss4)"),
         },

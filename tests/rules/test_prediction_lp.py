@@ -23,8 +23,8 @@ CASES = [
         "hypothesis(h0, f0).",
         answer(
             "predicted(h0,truss1,280,470) "
-            "predicted(h0,truss2,460,750) "
-            "predicted(h0,truss3,640,1030)"
+            "predicted(h0,truss2,460,740) "
+            "predicted(h0,truss3,640,1000)"
         ),
         id="without-associations-the-absolute-range-widened-by-the-tolerance",
     ),
@@ -33,15 +33,17 @@ CASES = [
         "detection(d1, 375, 80). detection(d3, 835, 80). "
         "hypothesis(h, f). assoc(h, d1, truss1). assoc(h, d3, truss3).",
         answer("predicted(h,truss2,535,675)"),
-        # max(480, 375 + 180, 835 - 280) - 20 and min(730, 375 + 280, 835 - 180) + 20
+        # max(480, 375 + 180, 835 - 280) - 20 and min(720, 375 + 280, 835 - 180) + 20
         id="neighbours-below-and-above-narrow-the-range",
     ),
     pytest.param(
         "four_truss",
-        "detection(d1, 410, 80). detection(d2, 570, 80). detection(d3, 750, 80). "
+        "detection(d1, 370, 80). detection(d2, 520, 80). detection(d3, 670, 80). "
         "hypothesis(h, f). assoc(h, d1, truss1). assoc(h, d2, truss2). assoc(h, d3, truss3).",
-        answer("predicted(h,truss4,930,1050)"),
-        # The lowest truss bounds truss4 from below most: 410 + 540 - 20 > 750 + 180 - 20.
+        answer("predicted(h,truss4,830,930)"),
+        # Gaps of 150 (within the tolerance of the 160-240 spacing): the lowest truss bounds
+        # truss4 from below most, 370 + 3 * 160 > 670 + 160; the highest from above most,
+        # 670 + 240 < 370 + 3 * 240.
         id="every-associated-truss-counts-not-only-the-nearest",
     ),
     pytest.param(
