@@ -21,8 +21,12 @@ from collections.abc import Iterable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tqdm import tqdm
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 from reasoner.errors import HypographError, InputError
 from reasoner.report import Report
@@ -179,31 +183,52 @@ def write_outputs(out: Path, rows: Sequence[Row]) -> None:
     _plots(out, rows)
 
 
+def outcome_figure(rows: Sequence[Row]) -> Figure:
+    """Fig. 9: per situation, the share of tests concluded true, undetermined or false (and
+    failed to run, if any), each part of a bar labelled with its count of tests; the legend
+    stands above the axes, where it covers no bar."""
+    from matplotlib.figure import Figure
+
+    names = [r.situation for r in rows]
+    fig = Figure(figsize=(7, 3.9))
+    ax = fig.subplots()
+    bottom = [0.0] * len(rows)
+    colours = {"true": "#4c9a2a", "undetermined": "#e0a526", "false": "#c0392b", "error": "#555555"}
+    for kind in OUTCOMES:
+        counts = [r.outcomes[kind] for r in rows]
+        share = [100.0 * n / r.tests if r.tests else 0.0 for n, r in zip(counts, rows, strict=True)]
+        if kind == "error" and not any(share):
+            continue
+        bars = ax.bar(names, share, bottom=bottom, label=kind, color=colours[kind])
+        for bar, n in zip(bars, counts, strict=True):
+            if not n:
+                continue
+            middle = bar.get_y() + bar.get_height() / 2
+            if bar.get_height() >= 4.5:  # the count fits inside its part of the bar
+                ax.text(bar.get_x() + bar.get_width() / 2, middle, str(n), ha="center",
+                        va="center", fontsize=8, color="black" if kind == "undetermined" else "white")
+            else:  # a thin part: its count beside the bar
+                ax.text(bar.get_x() + bar.get_width() + 0.04, middle, str(n), ha="left",
+                        va="center", fontsize=7, color="black")
+        bottom = [b + s for b, s in zip(bottom, share, strict=True)]
+    ax.set_xlabel("situation")
+    ax.set_ylabel("share of tests (%)")
+    ax.set_ylim(0, 100)
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=4, fontsize=8, frameon=False)
+    fig.suptitle("Conclusion after task execution, in tests (cf. the paper's Fig. 9)", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 def _plots(out: Path, rows: Sequence[Row]) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    names = [r.situation for r in rows]
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    bottom = [0.0] * len(rows)
-    colours = {"true": "#4c9a2a", "undetermined": "#e0a526", "false": "#c0392b", "error": "#555555"}
-    for kind in OUTCOMES:
-        share = [100.0 * r.outcomes[kind] / r.tests if r.tests else 0.0 for r in rows]
-        if kind == "error" and not any(share):
-            continue
-        ax.bar(names, share, bottom=bottom, label=kind, color=colours[kind])
-        bottom = [b + s for b, s in zip(bottom, share, strict=True)]
-    ax.set_xlabel("situation")
-    ax.set_ylabel("share of tests (%)")
-    ax.set_title("Conclusion after task execution (cf. the paper's Fig. 9)")
-    ax.set_ylim(0, 100)
-    ax.legend(loc="lower right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "outcomes.png", dpi=120)
-    plt.close(fig)
+    outcome_figure(rows).savefig(out / "outcomes.png", dpi=120)
 
+    names = [r.situation for r in rows]
     paper = paper_rows()
     fig, ax = plt.subplots(figsize=(7, 3.6))
     x = list(range(len(rows)))
