@@ -42,19 +42,20 @@ def test_the_chain_query_composes_connections_stored_in_the_world_model() -> Non
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.9, -0.2], yaw=0.0)
     truss3 = wm.trusses(plant)[2]
-    # add a truss above truss3 known only relative to it, as a user could in a new model
+    # a truss above truss3 known only relative to it (0.2-0.3 m above), added to the prior
     extra = ox.NamedNode(truss3.iri.value.replace("truss3", "truss4"))
     conn = ox.NamedNode(extra.value + "AboveTruss3")
     frame = ox.NamedNode(truss3.iri.value.replace("truss3", "plantFrame"))
-    g = ox.NamedNode("https://example.org/extra")
+    g = wm.prior_graph(plant)
     wm.insert([ox.Quad(conn, RDF_TYPE, HG.GeometricConnection, g),
                ox.Quad(conn, HG.source, truss3.iri, g), ox.Quad(conn, HG.target, extra, g),
                ox.Quad(conn, HG.expressedIn, frame, g),
                ox.Quad(conn, HG.zMin, ox.Literal(0.2), g), ox.Quad(conn, HG.zMax, ox.Literal(0.3), g)])
-    # the chain query reads the prior and localisation graphs; the extra graph is a user's own,
-    # so read it by passing it explicitly through the frame graph of the prior + extra graphs
     rows = wm.select("select_connection_chain", {"object": extra},
-                     default_graph=[g, wm.prior_graph(plant), *[x for x in wm.graphs() if "localisation" in x.value]])
+                     default_graph=[g, *[x for x in wm.graphs() if "localisation" in x.value]])
     assert {r["connection"].value for r in rows} >= {conn.value, truss3.iri.value + "OnStem"}
-    position = wm.position(plant, truss3.iri, ROBOT_FRAME)
-    assert np.allclose(position.mean, [0.9, -0.2, 0.82])
+    # robot <- plant pose <- stem <- truss3 (0.66-0.98 m up the stem) <- truss4 (+0.2-0.3 m)
+    position = wm.position(plant, extra, ROBOT_FRAME)
+    assert np.allclose(position.mean, [0.9, -0.2, 1.07])
+    assert np.allclose(position.low[2], 0.86) and np.allclose(position.high[2], 1.28)
+    assert np.allclose(wm.position(plant, truss3.iri, ROBOT_FRAME).mean, [0.9, -0.2, 0.82])

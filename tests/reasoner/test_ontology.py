@@ -40,18 +40,16 @@ def test_shipped_plant_models_satisfy_the_shapes(name: str) -> None:
 
 
 @pytest.mark.skipif(shutil.which("java") is None, reason="HermiT (OWL check) needs Java")
-def test_shipped_plant_model_is_owl_consistent_and_a_contradiction_is_caught() -> None:
+def test_shipped_plant_model_is_owl_consistent_and_a_contradiction_is_caught(
+    tmp_path: Path,
+) -> None:
     path = plant_models()["three_truss"]
     quads = parse_turtle(path, plant_base("x"))
     assert owl_violations(quads) == []
     # a truss that is also a leaf contradicts the disjointness axioms of the tomato ontology
-    contradiction = path.read_text() + "\n:truss1 a tom:Leaf .\n"
-    bad = Path(__file__).parent / "_contradiction.ttl"
-    bad.write_text(contradiction)
-    try:
-        report = validate_file(bad, base_iri=plant_base("x"))
-    finally:
-        bad.unlink()
+    bad = tmp_path / "contradiction.ttl"
+    bad.write_text(path.read_text() + "\n:truss1 a tom:Leaf .\n")
+    report = validate_file(bad, base_iri=plant_base("x"))
     assert any("inconsistent" in v for v in report.violations)
 
 

@@ -42,9 +42,11 @@ CASES = [
         "possible(h1) possible(h2) looked_at(h2,truss1)",
         id="a-look-that-saw-something-refutes-nothing-but-counts-as-looked-at",
     ),
-    pytest.param(
-        TWO_HYPOTHESES + "empty(look1, 260, 320). empty(look2, 800, 1000).",
-        "refuted(h1,look2,truss3) refuted(h2,look1,truss1) no_consistent(f1)",
+    pytest.param(   # as the query machine hands them over: a region seen empty was looked at
+        TWO_HYPOTHESES + "looked(look1, 260, 320). empty(look1, 260, 320). "
+        "looked(look2, 800, 1000). empty(look2, 800, 1000).",
+        "refuted(h1,look2,truss3) refuted(h2,look1,truss1) no_consistent(f1) "
+        "looked_at(h1,truss3) looked_at(h2,truss1)",
         id="every-hypothesis-refuted-means-no-consistent-hypothesis",
     ),
     pytest.param(

@@ -83,9 +83,13 @@ def test_optimal_only_enumerates_every_optimal_answer_set_and_nothing_else(tmp_p
 
 
 def test_without_optimal_only_the_improving_answer_sets_come_too(tmp_path: Path) -> None:
-    result = solve([_rules(tmp_path, OPTIMISE)], [])
-    assert len(result.models[-1]) == 1
-    assert all(len(model) >= 1 for model in result.models)
+    # clingo starts from the empty answer set (atoms false first) and improves to the optimum
+    rules = _rules(tmp_path, "{ p(1..3) }. #maximize { X, X : p(X) }. #show p/1.\n")
+    result = solve([rules], [])
+    sums = [sum(x for (x,) in atoms(model, "p", 1)) for model in result.models]
+    assert len(sums) > 1 and sums == sorted(set(sums)) and sums[-1] == 6
+    assert [atoms(m, "p", 1) for m in solve([rules], [], optimal_only=True).models] == [
+        [(1,), (2,), (3,)]]
 
 
 def test_max_models_stops_early_and_says_so(tmp_path: Path) -> None:

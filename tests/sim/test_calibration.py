@@ -5,6 +5,8 @@ from __future__ import annotations
 import doctest
 import json
 
+import pytest
+
 import sim.rig
 from sim.calibration import calibrate, format_table, main
 from sim.camera import CameraModel
@@ -13,18 +15,27 @@ from sim.scenario import find_scenario, load_scenario
 
 
 def test_the_rig_example_runs():
-    assert doctest.testmod(sim.rig).failed == 0
+    outcome = doctest.testmod(sim.rig)
+    assert outcome.attempted > 0 and outcome.failed == 0
 
 
-def test_one_episode_of_situation_2_1_scores_like_the_paper():
-    # The lowest truss is hidden: two of three trusses found, as the paper's recall of 67 %.
+@pytest.mark.parametrize("situation", ["2.1", "2.3"])
+def test_skill_a_finds_the_trusses_no_leaf_hides_and_lands_near_the_paper(situation):
+    # 2.1 hides the lowest truss, 2.3 two random ones: what Skill A can find is in the
+    # ground truth of each episode, and the paper's Skill A row is within 10 points of it
+    scenario = load_scenario(find_scenario(situation))
+    episodes = [scenario.episode(i) for i in range(3)]
+    modelled = [{t.model for t in e.trusses if t.model} for e in episodes]
+    hidden = [{leaf.occludes for leaf in e.leaves} for e in episodes]
+    visible = sum(len(m - h) for m, h in zip(modelled, hidden, strict=True))
     with Rig(config=RigConfig(camera=CameraModel(width=160, height=120))) as rig:
-        result = calibrate(load_scenario(find_scenario("2.1")), 1, rig)
-    assert result.episodes == 1 and result.paper == (98, 67)
-    assert round(result.recall) == 67
-    assert result.precision == 100.0
-    assert result.viewpoints == 4 and result.unreachable == 0
-    assert "2.1" in format_table([result])
+        result = calibrate(scenario, 3, rig)
+    assert result.episodes == 3 and result.unreachable == 0 and result.viewpoints > 0
+    assert result.recall == pytest.approx(100 * visible / sum(map(len, modelled)))
+    paper_precision, paper_recall = result.paper
+    assert abs(result.recall - paper_recall) <= 10
+    assert result.precision >= paper_precision - 10
+    assert situation in format_table([result])
 
 
 def test_the_command_line_prints_json(capsys):

@@ -67,7 +67,7 @@ def test_a_run_stopped_by_an_error_records_its_task_abandoned_with_the_error(
 
     monkeypatch.setattr(sim.run.QueryMachine, "run", failing)
     store = tmp_path / "wm"
-    with pytest.raises(SkillError):
+    with pytest.raises(SkillError, match="emergency stop"):
         run_episode("1", store=str(store), width=int(WIDTH))
     gc.collect()
     with WorldModel(path=store) as wm:

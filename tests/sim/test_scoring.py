@@ -30,7 +30,8 @@ DETECTIONS = {
 
 
 def test_the_module_examples_hold():
-    assert doctest.testmod(sim.scoring).failed == 0
+    outcome = doctest.testmod(sim.scoring)
+    assert outcome.attempted > 0 and outcome.failed == 0
 
 
 def test_precision_counts_any_real_truss_and_recall_only_the_modelled_plant():

@@ -90,9 +90,9 @@ def test_with_no_reachable_viewpoint_nothing_is_claimed(make_rig):
 
 
 def test_an_impossible_configuration_is_a_skill_error():
-    with pytest.raises(SkillError):
+    with pytest.raises(SkillError, match=r"Skill B: z_high 0\.4 is below z_low 0\.5"):
         LookAroundSkill(TrussPerception()).configure(config(z_low=0.5, z_high=0.4))
-    with pytest.raises(SkillError):
+    with pytest.raises(SkillError, match=r"LookAroundConfig is not finite: .*inf"):
         LookAroundSkill(TrussPerception()).configure(config(target=(0.87, math.inf, 0.4)))
-    with pytest.raises(SkillError):
+    with pytest.raises(SkillError, match="Skill B needs azimuths"):
         LookAroundSkill(TrussPerception()).configure(config(azimuths=()))

@@ -73,8 +73,9 @@ def test_perception_reset_forgets_earlier_tracks(make_rig, make_truss):
     perception = TrussPerception()
     rig.move_camera((0.55, 0.0, 0.5), (0.95, 0.0, 0.5))
     perception.add_image(rig.capture())
+    assert perception.tomatoes()   # tracks to forget
     perception.reset()
-    assert perception.tomatoes() == []
+    assert perception.tomatoes() == [] and perception.trusses() == []
 
 
 def test_no_return_pixels_do_not_break_the_detector(make_rig, make_sphere):

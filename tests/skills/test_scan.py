@@ -53,16 +53,19 @@ def test_a_taller_region_needs_more_viewpoints():
 
 
 @pytest.mark.parametrize(
-    "config",
+    ("config", "message"),
     [
-        ScanConfig(stem_axis=STEM, z_low=1.0, z_high=0.5, fov=FOV),
-        ScanConfig(stem_axis=STEM, z_low=float("nan"), z_high=1.0, fov=FOV),
-        ScanConfig(stem_axis=(0.2, 0.0), z_low=0.3, z_high=1.0, fov=FOV),
+        (ScanConfig(stem_axis=STEM, z_low=1.0, z_high=0.5, fov=FOV),
+         r"Skill A: z_high 0\.5 is below z_low 1\.0"),
+        (ScanConfig(stem_axis=STEM, z_low=float("nan"), z_high=1.0, fov=FOV),
+         r"ScanConfig is not finite: .*nan"),
+        (ScanConfig(stem_axis=(0.2, 0.0), z_low=0.3, z_high=1.0, fov=FOV),
+         "the stem is closer to the robot than the standoff"),
     ],
     ids=["z_high below z_low", "nan height", "stem inside standoff"],
 )
-def test_an_impossible_configuration_is_a_skill_error(config):
-    with pytest.raises(SkillError):
+def test_an_impossible_configuration_is_a_skill_error(config, message):
+    with pytest.raises(SkillError, match=message):
         ScanSkill(TrussPerception()).configure(config)
 
 
@@ -125,4 +128,6 @@ def test_the_images_are_kept_only_on_request(make_rig):
     assert result.images == ()
     keeping = ScanSkill(TrussPerception(), keep_images=True)
     keeping.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=0.5, fov=FOV))
-    assert all(isinstance(i, RGBDImage) for i in keeping.execute(make_rig()).images)
+    kept = keeping.execute(make_rig())
+    assert len(kept.images) == kept.reached_viewpoints > 0   # one image per viewpoint reached
+    assert all(isinstance(i, RGBDImage) for i in kept.images)
