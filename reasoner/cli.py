@@ -34,6 +34,7 @@ import pyoxigraph as ox
 
 from reasoner.errors import HypographError, InputError, QueryError, SkillError
 from reasoner.resources import example_queries, example_query, plant_model_path
+from reasoner.planning import DEFAULT_PLANNER, PLANNERS
 from reasoner.rule_engine import clingo_application
 from reasoner.store import Row
 from reasoner.validation import validate_file
@@ -560,6 +561,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--solve-timeout", type=_positive_seconds, metavar="S",
                    help="bound in seconds on each clingo solve; a result cut short is never "
                         "concluded from (default: the world model's hg:ReasoningBounds, else 5)")
+    p.add_argument("--planner", choices=PLANNERS, default=DEFAULT_PLANNER,
+                   help="how the next test is chosen: paper (Algorithm 2: a look at every truss "
+                        "missing under any hypothesis, lowest first) or infogain (the look that "
+                        "removes most uncertainty per unit of camera travel and viewpoints; the "
+                        "region scan over the model's truss windows) (default: %(default)s)")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("report", help="print the report of a stored task, rebuilt from the world model")

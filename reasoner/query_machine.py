@@ -12,6 +12,7 @@ can be traced with SPARQL afterwards.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 from collections.abc import Callable, Mapping
@@ -26,11 +27,12 @@ from reasoner.association import (
     Associator,
     mm,
 )
-from reasoner.errors import RuleError, SkillError
+from reasoner.errors import InputError, RuleError, SkillError
+from reasoner.planning import PLANNERS, LookOptions, look_option_facts
 from reasoner.records import DetectionRecord, ExecutionRecord, LookedRegion, SkillDescription
 from reasoner.resources import rule_file
 from reasoner.rule_engine import AnswerSet, Fact, Value, atoms, constant, fact, solve
-from reasoner.skill_request import SkillRequest, look_request, scan_request
+from reasoner.skill_request import LookOption, SkillRequest, look_request, scan_request
 from reasoner.vocabulary import local_name
 from reasoner.world_model import WorldModel
 
@@ -42,7 +44,7 @@ DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_dete
                     "select_family_inputs", "select_current_family", "select_family_state",
                     "select_looked_regions")
 SHOWN = ("refuted", "concluded", "associate", "done", "done_with", "undetermined", "continue",
-         "next", "no_consistent", "cut_short")
+         "next", "no_consistent", "cut_short", "chosen", "views", "score")
 """The atoms of ``decide.lp`` a decision record keeps (the rest follow from them)."""
 
 
@@ -121,6 +123,13 @@ class QueryMachine:
         reobserve_radius: a new detection closer than this (m) to an earlier one of a similar
             size may be the same truss seen again (``rules/reobservation.lp`` decides).
         on_step: called after each decision with a one-line description (for progress output).
+        planner: ``paper`` (Algorithm 2: every truss missing under any hypothesis, lowest
+            first, the region scan over the paper's ROI) or ``infogain`` (the test that removes
+            most uncertainty per unit of cost, ``rules/test_selection.lp``, and the region scan
+            over the model's truss windows only).
+        look_options: the viewpoint sets a targeted look may use (geometry, from the skill
+            executors): what the ``infogain`` planner weighs. Without it, that planner knows
+            no test but the region scan.
     """
 
     def __init__(
@@ -135,7 +144,13 @@ class QueryMachine:
         max_decisions: int = 40,
         reobserve_radius: float = 0.06,
         on_step: Callable[[str], None] | None = None,
+        planner: str = "paper",
+        look_options: LookOptions | None = None,
     ) -> None:
+        if planner not in PLANNERS:
+            raise InputError(f"planner {planner!r}: choose one of {', '.join(PLANNERS)}")
+        self.planner = planner
+        self.look_options = look_options
         self.wm = wm
         self.plant = plant
         self.executors = dict(executors)
@@ -154,6 +169,7 @@ class QueryMachine:
         self._skills: dict[str, SkillDescription] = {}
         self._regions: dict[str, LookedRegion] = {}
         self._family: NamedNode | None = None
+        self._options: dict[str, LookOption] = {}
 
     # --- facts ------------------------------------------------------------------------------
 
@@ -170,6 +186,7 @@ class QueryMachine:
                     facts.append(fact("capability", s.iri.value, constant(CAPABILITIES[s.capability])))
             facts += [fact("truss", t.iri.value, t.rank) for t in self.wm.trusses(self.plant)]
             facts += [fact("required", t.value) for t in self.wm.required_trusses(self.plant)]
+            facts.append(fact("planner", constant(self.planner)))
             self._prior = facts
         return self._prior
 
@@ -186,17 +203,37 @@ class QueryMachine:
             facts += [fact("used", current.iri.value, x.value) for x in current.derived_from]
             if current.incomplete is not None:
                 facts.append(fact("incomplete", current.iri.value, constant(current.incomplete)))
+        predicted = []
         for h in self.wm.family_state(task):
             facts.append(fact("hypothesis", h.iri.value, h.family.value))
             facts += [fact("assoc", h.iri.value, d.value, t.value)
                       for d, t in h.associations.items()]
             facts += [fact("predicted", h.iri.value, t.value, mm(lo), mm(hi))
                       for t, (lo, hi) in h.predicted.items()]
+            predicted += [(h.iri, t, r) for t, r in h.predicted.items()]
+        if self.planner == "infogain" and self.look_options is not None and predicted:
+            facts += self._look_option_facts(task, graphs, predicted)
         for r in self.wm.looked_regions(task, graphs=graphs):
             self._regions[r.iri.value] = r
             facts.append(fact("looked", r.iri.value, mm(r.z_min), mm(r.z_max)))
             if r.empty:
                 facts.append(fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max)))
+        return facts
+
+    def _look_option_facts(
+        self, task: NamedNode, graphs: list[NamedNode],
+        predicted: list[tuple[NamedNode, NamedNode, tuple[float, float]]],
+    ) -> list[Fact]:
+        assert self.look_options is not None
+        path = self.wm.camera_path(task, graphs=graphs)
+        camera = path[-1] if path else None
+        facts: list[Fact] = []
+        for skill in self._skills.values():
+            if CAPABILITIES.get(skill.capability) == "targeted_look":
+                more, named = look_option_facts(self.wm, self.plant, skill, self.look_options,
+                                                predicted, camera)
+                facts += more
+                self._options.update(named)
         return facts
 
     # --- the loop -----------------------------------------------------------------------------
@@ -219,6 +256,8 @@ class QueryMachine:
         status = "done" if d.has("done") else "undetermined" if d.has("undetermined") else "running"
         shown = sorted(str(a) for a in d.atoms if a.name in SHOWN)
         queries = DECISION_QUERIES if outcome.decisions > 1 else PRIOR_QUERIES + DECISION_QUERIES
+        if self.planner == "infogain":
+            queries += ("select_camera_path",)
         decision = self.wm.write_decision(task, rule_files=["decide.lp"], atoms=shown,
                                           queries=queries, status=status)
         return d, decision
@@ -294,15 +333,23 @@ class QueryMachine:
         """Configure the skill the rules chose to run next (``next/1`` or ``next/3``)."""
         scans = d.get("next", 1)
         if scans:
-            return scan_request(self.wm, self.plant, self._skill(scans[0][0]))
+            return scan_request(self.wm, self.plant, self._skill(scans[0][0]),
+                                windows=self.planner == "infogain")
         looks = d.get("next", 3)
         if not looks:
             raise RuleError("rules/decide.lp continues the task but chose no skill to run next")
         s, h, t = looks[0]
         targets = {(str(hh), str(tt)): (int(lo), int(hi)) for hh, tt, lo, hi in d.get("target", 4)}
         lo, hi = targets[(str(h), str(t))]
-        return look_request(self.wm, self.plant, self._skill(s), NamedNode(str(t)),
-                            (lo / 1000.0, hi / 1000.0), NamedNode(str(h)))
+        request = look_request(self.wm, self.plant, self._skill(s), NamedNode(str(t)),
+                               (lo / 1000.0, hi / 1000.0), NamedNode(str(h)))
+        views = d.get("views", 1)
+        if not views:
+            return request
+        option = self._options.get(str(views[0][0]))
+        if option is None:
+            raise RuleError(f"the rules chose the viewpoints {views[0][0]}, which no look offered")
+        return dataclasses.replace(request, azimuths=option.azimuths)
 
     def reobservations(self, task: NamedNode, record: ExecutionRecord) -> dict[int, NamedNode]:
         """Which detections of ``record`` re-observe an earlier detection of ``task``

@@ -116,13 +116,14 @@ class Detection:
 @dataclass(frozen=True)
 class TaskInfo:
     """A task as read back: its plant (the plant name), label, start and status (the status of
-    its newest decision: running, done or undetermined)."""
+    its newest decision: running, done or undetermined) and its planner ("" if not recorded)."""
 
     iri: NamedNode
     plant: str
     label: str
     started: str
     status: str
+    planner: str = ""
 
 
 @dataclass(frozen=True)

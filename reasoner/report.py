@@ -22,6 +22,7 @@ from typing import Any
 from pyoxigraph import NamedNode
 
 from reasoner.errors import InputError
+from reasoner.planning import cost_seconds, travel
 from reasoner.vocabulary import RUN_BASE, local_name
 from reasoner.world_model import WorldModel
 
@@ -52,7 +53,10 @@ def task_report(wm: WorldModel, task: NamedNode) -> Report:
     (earlier families that new detections superseded stay in the store, state ``superseded``);
     ``detections`` leave out re-observations of an earlier detection. A task whose run
     stopped before it finished has status ``abandoned`` and an ``abandoned`` entry: when, by
-    which agent, why, and ``by_task``, the task whose start found it unfinished.
+    which agent, why, and ``by_task``, the task whose start found it unfinished. ``planner`` is
+    how the task chose its tests; ``camera_travel`` (m) the length of the camera's path between
+    the viewpoints it reached, and ``cost`` (s) that travel at the camera's speed plus a time per
+    viewpoint (:mod:`reasoner.planning`).
     """
     (info,) = wm.tasks(task)
     executions = wm.executions(task)
@@ -90,10 +94,15 @@ def task_report(wm: WorldModel, task: NamedNode) -> Report:
                                   "reason": abandoned.reason,
                                   "by_task": None if abandoned.ender is None
                                   else abandoned.ender.value}
+    viewpoints = sum(e.reached for e in executions)
+    metres = travel(wm.camera_path(task))
     return {
         "plant": info.plant, "task": task.value, "label": info.label,
         "status": status, **extra,
-        "viewpoints": sum(e.reached for e in executions),
+        "planner": info.planner or None,
+        "viewpoints": viewpoints,
+        "camera_travel": round(metres, 3),
+        "cost": round(cost_seconds(metres, viewpoints), 2),
         "skills": skills,
         "detections": [{"id": d.iri.value, "position": positions[d.iri.value],
                         "tomatoes": d.tomatoes, "execution": d.execution.value}
@@ -112,7 +121,10 @@ def short(iri: str) -> str:
 
 def format_body(report: Report) -> list[str]:
     """The lines of a report after its heading: skills, detections, hypotheses, conclusion."""
-    lines = [f"skills ({report['viewpoints']} viewpoints):"]
+    travelled = (f", camera travel {report['camera_travel']:.2f} m, cost {report['cost']:.1f} s"
+                 if "camera_travel" in report else "")
+    planner = f", planner {report['planner']}" if report.get("planner") else ""
+    lines = [f"skills ({report['viewpoints']} viewpoints{travelled}{planner}):"]
     for i, s in enumerate(report["skills"], 1):
         target = ""
         if "truss" in s:

@@ -30,6 +30,7 @@ and what the world model records of a look that saw nothing between 0.3 and 0.5 
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from typing import Any
@@ -37,7 +38,7 @@ from typing import Any
 from pyoxigraph import NamedNode
 
 from reasoner.records import DetectionRecord, ExecutionRecord, ViewpointRecord
-from reasoner.skill_request import SkillRequest
+from reasoner.skill_request import LookOption, SkillRequest
 from skills.base import CameraRig, Skill
 from skills.errors import SkillError
 from skills.look_around import LookAroundConfig, LookAroundSkill
@@ -166,12 +167,16 @@ class RigSkills:
 
     def scan_config(self, request: SkillRequest) -> ScanConfig:
         """Skill A's configuration: the requested region, coverage computed at the nearest a
-        truss centre hangs to the camera (the model's largest distance from the stem axis)."""
+        truss centre hangs to the camera (the model's largest distance from the stem axis). A
+        scan over the model's truss windows covers a tomato's radius beyond each window."""
         options: dict[str, Any] = {}
         if request.shape.radial is not None:
             options["near_side"] = request.shape.radial[1]
+        if request.bands is not None and request.shape.tomato_radius is not None:
+            # a window bounds where truss centres can be: beyond it, a tomato of the model's size
+            options["margin"] = request.shape.tomato_radius[1]
         return ScanConfig(stem_axis=request.stem_axis, z_low=request.z_low, z_high=request.z_high,
-                          fov=self.rig.fov(), **options)
+                          fov=self.rig.fov(), bands=request.bands, **options)
 
     def look_config(self, request: SkillRequest) -> LookAroundConfig:
         """Skill B's configuration: the predicted position and range; a detection counts as the
@@ -189,9 +194,35 @@ class RigSkills:
                 options["radius"] = shape.radial[1] + 2 * tomato
         if tomato is not None:
             options["tolerance"] = tomato
+        if request.azimuths is not None:
+            options["azimuths"] = request.azimuths
         return LookAroundConfig(stem_axis=request.stem_axis, target=request.target,
                                 z_low=request.z_low, z_high=request.z_high, fov=self.rig.fov(),
                                 **options)
+
+    def look_options(self, request: SkillRequest) -> list[LookOption]:
+        """The viewpoint sets a targeted look at ``request`` may use: all its viewpoints
+        (``arc``), or each alone (``side(D)``), with the positions the camera would visit and
+        the heights at which it would report a truss (geometry only: nothing moves)."""
+        config = self.look_config(request)
+        views = LookAroundSkill(self.perception(request)).plan(config)
+        seen, half = config.standoff - config.near_side, config.fov[1] / 2
+        region = (config.z_low - config.tolerance, config.z_high + config.tolerance)
+
+        def option(name: str, keep: list[int]) -> LookOption:
+            positions = tuple(views[i].candidates[0][0] for i in keep)
+            bands = [(p[2] - seen * math.tan(half), p[2] + seen * math.tan(half))
+                     for p in positions]
+            low = max(region[0], min(b[0] for b in bands))
+            high = min(region[1], max(b[1] for b in bands))
+            return LookOption(name, tuple(config.azimuths[i] for i in keep), positions,
+                              (low, max(low, high)))
+
+        out = [option("arc", list(range(len(views))))]
+        if len(views) > 1:
+            out += [option(f"side({round(math.degrees(a))})", [i])
+                    for i, a in enumerate(config.azimuths)]
+        return out
 
     def scan(self, request: SkillRequest) -> ExecutionRecord:
         """Skill A over the requested region of interest."""

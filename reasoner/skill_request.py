@@ -59,6 +59,27 @@ class SkillRequest:
     truss: NamedNode | None = None
     looked: tuple[float, float] | None = None
     shape: TrussShape = TrussShape()
+    bands: tuple[tuple[float, float], ...] | None = None
+    azimuths: tuple[float, ...] | None = None
+
+
+@dataclass(frozen=True)
+class LookOption:
+    """One set of viewpoints a targeted look may visit: what the information-gain planner weighs.
+
+    Attributes:
+        name: how the rules call it: ``arc`` (all the look's viewpoints) or ``side(D)`` (the one
+            at azimuth D degrees about the stem, 0 towards the robot).
+        azimuths: the look's azimuths (radians) it keeps.
+        positions: the camera positions it visits, in order (robot frame, m).
+        found: robot-frame heights at which the look would report a truss centre: the requested
+            range widened by the look's tolerance, within the band its viewpoints cover.
+    """
+
+    name: str
+    azimuths: tuple[float, ...]
+    positions: tuple[Vec3, ...]
+    found: tuple[float, float]
 
 
 def _stem_axis(wm: WorldModel, plant: str) -> tuple[float, float]:
@@ -95,15 +116,22 @@ tomato_spacing=0.085, tomato_tolerance=2)
     )
 
 
-def scan_request(wm: WorldModel, plant: str, skill: SkillDescription) -> SkillRequest:
+def scan_request(wm: WorldModel, plant: str, skill: SkillDescription, *,
+                 windows: bool = False) -> SkillRequest:
     """A region scan over the ROI from the lowest predicted truss to the highest predicted
-    leaf-removal level (both from queries), along the stem."""
+    leaf-removal level (both from queries), along the stem; with ``windows``, only over the
+    height windows of the model's required trusses (the union of where they can be)."""
     trusses = wm.trusses(plant)
     deck = wm.leaf_deck(plant)
     low = wm.stem_point(plant, min(t.z_min for t in trusses))[2]
     high = wm.stem_point(plant, deck.z_max)[2]
+    bands = None
+    if windows:
+        required = set(wm.required_trusses(plant))
+        bands = tuple(sorted((wm.stem_point(plant, t.z_min)[2], wm.stem_point(plant, t.z_max)[2])
+                             for t in trusses if t.iri in required)) or None
     return SkillRequest(skill, plant, _stem_axis(wm, plant), low, high,
-                        shape=truss_shape(trusses))
+                        shape=truss_shape(trusses), bands=bands)
 
 
 def look_request(

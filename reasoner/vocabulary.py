@@ -41,7 +41,7 @@ HG = Namespace(
     Task concerns Hypothesis HypothesisFamily inFamily Association detection object Outlier
     Prediction Refutation refutes evidence Conclusion confirms anchoredAt
     Decision ruleFile derivedAtom query status
-    Abandonment abandonedBy process reason
+    Abandonment abandonedBy process reason planner
     incomplete ReasoningBounds maxHypotheses solveTimeout
     scenario episode seed
     PlantModel model sourceFile contentHash""",

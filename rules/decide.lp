@@ -1,11 +1,12 @@
 % decide.lp - one decision of the query machine: hypotheses, whether to match again, the task,
-% and the skill plan.
+% and the skill plan (Algorithm 2, or the information-gain choice of test_selection.lp).
 %
 %   clingo decide.lp FACTS.lp
 %
-% Input and output: those of the four parts. Deterministic: one answer set. The query machine
+% Input and output: those of its parts. Deterministic: one answer set. The query machine
 % acts on it in this order: record refuted/3; if associate, match the detections again; if done,
-% conclude done_with/1; if undetermined, stop; else run next/1 or next/3 at its target/4.
+% conclude done_with/1; if undetermined, stop; else run next/1 or next/3 at its target/4 (from the
+% viewpoint set views/1 when test_selection.lp chose it, else from all the skill's viewpoints).
 %
 % The parts compose without a loop through negation: update.lp derives associate from facts and
 % no_consistent/1 only; task.lp derives done from concluded/1, assoc/3 and associate, never from
@@ -18,3 +19,4 @@
 #include "update.lp".
 #include "task.lp".
 #include "skill_plan.lp".
+#include "test_selection.lp".

@@ -26,6 +26,9 @@
 %                             then nothing is planned either.
 %   cut_short(R)              optional: the current family is incomplete (hypotheses.lp): no
 %                             look can make a conclusion from it, so none is planned.
+%   planner(P)                optional: with planner(infogain) and in_table (test_selection.lp)
+%                             the look to run is chosen there, by information gain per cost; else
+%                             (planner(paper), or none) here, as Algorithm 2 does.
 %
 % Output
 %   plan(S)                   run region-scan skill S.
@@ -34,7 +37,7 @@
 %   next(S)                   the skill to run now: a planned region scan (the first by name).
 %   next(S, H, T)             or, with no scan planned, the planned look at the lowest missing
 %                             truss (by rank; ties: the first hypothesis, then skill, by name).
-%   skill_left                some plan exists.
+%   skill_left                some plan exists (a look: only when this file chooses the look).
 
 #defined executed/1.
 #defined looked_at/2.
@@ -45,6 +48,8 @@
 #defined done/0.
 #defined associate/0.
 #defined cut_short/1.
+#defined planner/1.
+#defined in_table/0.
 
 associated :- assoc(_, _, _).
 scanned :- executed(S), capability(S, region_scan).
@@ -60,14 +65,15 @@ plan(S, H, T) :-
 
 target(H, T, Lo, Hi) :- plan(_, H, T), predicted(H, T, Lo, Hi).
 
+by_gain :- planner(infogain), in_table.
 skill_left :- plan(_).
-skill_left :- plan(_, _, _).
+skill_left :- plan(_, _, _), not by_gain.
 
 scan_later(S) :- plan(S), plan(S2), S2 < S.
 next(S) :- plan(S), not scan_later(S).
 look_later(S, H, T) :-
     plan(S, H, T), truss(T, R), plan(S2, H2, T2), truss(T2, R2), (R2, H2, S2) < (R, H, S).
-next(S, H, T) :- plan(S, H, T), not look_later(S, H, T), not plan(_).
+next(S, H, T) :- plan(S, H, T), not look_later(S, H, T), not plan(_), not by_gain.
 
 #show plan/1.
 #show plan/3.

@@ -23,6 +23,7 @@ from typing import Any
 from pyoxigraph import NamedNode
 
 from reasoner.errors import HypographError, InputError
+from reasoner.planning import DEFAULT_PLANNER
 from reasoner.query_machine import QueryMachine
 from reasoner.report import Report
 from reasoner.report_page import check_page
@@ -78,9 +79,13 @@ def run_episode(
     gui: bool = False, width: int = 320, save_images: str | None = None,
     on_step: Callable[[str], None] | None = None, split_merged: bool = True,
     max_hypotheses: int | None = None, solve_timeout: float | None = None,
-    owner: NamedNode | None = None, html: str | Path | None = None,
+    owner: NamedNode | None = None, planner: str = DEFAULT_PLANNER,
+    html: str | Path | None = None,
 ) -> Report:
     """Run one episode and return its report (the JSON object of ``run --json``, plus extras).
+
+    ``planner`` chooses the tests: ``paper`` (Algorithm 2) or ``infogain``
+    (``rules/test_selection.lp``); see :class:`reasoner.query_machine.QueryMachine`.
 
     ``split_merged=False`` runs the perception as configured at design time (the paper's),
     without splitting clusters that hold more tomatoes than the model's trusses carry.
@@ -99,14 +104,15 @@ def run_episode(
         skills = RigSkills(rig, keep_images=images is not None or page is not None,
                            split_merged=split_merged)
         task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}",
-                             owner=owner)
+                             owner=owner, planner=planner)
         try:
             # the ground truth, in its own graph, so the stored episode can be scored afterwards
             sampled = setup.episode
             wm.insert(ground_truth_quads(task, setup.plant, (sampled.scenario, sampled.index,
                                                              sampled.seed), sampled.ground_truth()))
             machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step,
-                                   max_hypotheses=max_hypotheses, solve_timeout=solve_timeout)
+                                   max_hypotheses=max_hypotheses, solve_timeout=solve_timeout,
+                                   planner=planner, look_options=skills.look_options)
             result = machine.run(task)
             report = build_report(wm, task)
         except BaseException as error:
@@ -168,7 +174,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         save_images=args.save_images,
         max_hypotheses=args.max_hypotheses, solve_timeout=args.solve_timeout,
         on_step=None if args.json else (lambda line: print(f"… {line}", file=sys.stderr)),
-        owner=NamedNode(args.agent) if args.agent else None, html=args.html,
+        owner=NamedNode(args.agent) if args.agent else None, planner=args.planner,
+        html=args.html,
     )
     print(json.dumps(report, indent=2) if args.json else format_report(report))
     return 0

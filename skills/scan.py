@@ -1,7 +1,9 @@
 """Skill A: scan upward along the stem over a region of interest.
 
 The world model predicts the region: from the lowest predicted truss to the highest predicted
-leaf-removal level. The camera stands on the robot's side of the stem at a fixed standoff, aims
+leaf-removal level (the paper's ROI), or, knowledge-driven, only the height windows where the
+plant model says trusses can be (``bands``), so a plant whose trusses hang in part of the stem is
+scanned there. The camera stands on the robot's side of the stem at a fixed standoff, aims
 horizontally at the stem axis, and steps upward by the vertical field of view (less an overlap),
 so that the whole region is seen with as few viewpoints as possible.
 """
@@ -31,6 +33,9 @@ class ScanConfig:
             of a truss whose centre lies at the edge.
         near_side: how far in front of the stem axis (m) coverage is computed: a truss centre
             hangs up to about this much closer to the camera than the stem.
+        bands: if given, the robot-frame height windows to cover instead of the whole
+            ``[z_low, z_high]`` (each widened by ``margin``; windows that one viewpoint's band
+            would bridge are covered together).
     """
 
     stem_axis: tuple[float, float]
@@ -41,6 +46,7 @@ class ScanConfig:
     overlap: float = 0.2
     margin: float = 0.04
     near_side: float = 0.10
+    bands: tuple[tuple[float, float], ...] | None = None
 
 
 class ScanSkill(Skill[ScanConfig]):
@@ -65,13 +71,9 @@ class ScanSkill(Skill[ScanConfig]):
         half = config.fov[1] / 2
         band = 2 * seen * math.tan(half)
         step = band * (1 - config.overlap)
-        low = config.z_low - config.margin
-        high = config.z_high + config.margin
-        count = max(1, math.ceil((high - low - band) / step - 1e-9) + 1)
-        first = low + band / 2
-        last = max(first, high - band / 2)
-        heights = [first] if count == 1 else [first + (last - first) * i / (count - 1)
-                                              for i in range(count)]
+        heights: list[float] = []
+        for low, high in _merged(config, band):
+            heights += _stack(low, high, band, step)
         camera_xy = (sx + ux * config.standoff, sy + uy * config.standoff)
         views = []
         for z in heights:
@@ -79,3 +81,32 @@ class ScanSkill(Skill[ScanConfig]):
             target: Vec3 = (sx, sy, z)
             views.append(PlannedView(candidates=((position, target),), observes=(seen, half)))
         return views
+
+
+def _merged(config: ScanConfig, band: float) -> list[tuple[float, float]]:
+    """The height windows to cover, widened by the margin, bottom-up; two windows closer than one
+    viewpoint's band are one (the viewpoints that cover them would overlap anyway)."""
+    windows = [(config.z_low, config.z_high)] if config.bands is None else sorted(config.bands)
+    for lo, hi in windows:
+        check_finite("ScanConfig band", lo, hi)
+        if hi < lo:
+            raise SkillError(f"Skill A: band {lo}..{hi} ends below where it starts")
+    out: list[tuple[float, float]] = []
+    for lo, hi in windows:
+        lo, hi = lo - config.margin, hi + config.margin
+        if out and lo - out[-1][1] < band:
+            out[-1] = (out[-1][0], max(out[-1][1], hi))
+        else:
+            out.append((lo, hi))
+    return out
+
+
+def _stack(low: float, high: float, band: float, step: float) -> list[float]:
+    """Viewpoint heights that cover ``[low, high]`` with bands of ``band``, ``step`` apart at
+    most, spread evenly from the lowest to the highest."""
+    count = max(1, math.ceil((high - low - band) / step - 1e-9) + 1)
+    first = low + band / 2
+    last = max(first, high - band / 2)
+    if count == 1:
+        return [(low + high) / 2] if high - low <= band else [first]
+    return [first + (last - first) * i / (count - 1) for i in range(count)]

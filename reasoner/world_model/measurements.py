@@ -27,6 +27,7 @@ from pyoxigraph import Literal, NamedNode, Quad
 
 from reasoner.errors import MeasurementError
 from reasoner.records import Detection, ExecutionInfo, ExecutionRecord, LookedRegion, TaskInfo
+from skills.types import Vec3
 from reasoner.store import Row
 from reasoner.vocabulary import (
     AGENT_BASE,
@@ -101,9 +102,10 @@ class Abandonment:
 
 
 def task_quads(task: NamedNode, plant: str, description: str, started: Literal, *,
-               owner: NamedNode | None = None, process: str | None = None) -> list[Quad]:
+               owner: NamedNode | None = None, process: str | None = None,
+               planner: str | None = None) -> list[Quad]:
     """The index entry of a task about ``plant``, started at ``started`` by ``owner`` (an agent)
-    in ``process`` (``PID@HOST``)."""
+    in ``process`` (``PID@HOST``), choosing its tests with ``planner``."""
     g = HYPOTHESIS_INDEX_GRAPH
     quads = [
         Quad(task, RDF_TYPE, HG.Task, g), Quad(task, HG.concerns, plant_iri(plant), g),
@@ -115,6 +117,8 @@ def task_quads(task: NamedNode, plant: str, description: str, started: Literal, 
         quads += [Quad(task, PROV.wasAssociatedWith, owner, g), Quad(owner, RDF_TYPE, PROV.Agent, g)]
     if process is not None:
         quads.append(Quad(task, HG.process, Literal(process), g))
+    if planner is not None:
+        quads.append(Quad(task, HG.planner, Literal(planner), g))
     return quads
 
 
@@ -246,7 +250,7 @@ class Measurements(PriorGraphs):
     max_extent: float = 10.0
 
     def start_task(self, plant: str, description: str = "", *,
-                   owner: NamedNode | None = None) -> NamedNode:
+                   owner: NamedNode | None = None, planner: str | None = None) -> NamedNode:
         """Start a task (episode) about ``plant``: a fresh IRI in the hypothesis index graph.
 
         The owner's earlier tasks on ``plant`` that never finished, and whose process is gone,
@@ -254,13 +258,14 @@ class Measurements(PriorGraphs):
 
         Args:
             owner: the agent (robot) that runs the task; :func:`default_owner` if None.
+            planner: how the task chooses its tests (``paper`` or ``infogain``), recorded.
         """
         self.require_plant(plant)
         owner = owner or default_owner()
         task = NamedNode(f"{RUN_BASE}{uuid.uuid4().hex[:16]}")
         started = now()
         quads = task_quads(task, plant, description, started, owner=owner,
-                           process=this_process())
+                           process=this_process(), planner=planner)
         for earlier in self.unfinished_tasks(plant, owner):
             abandonment, _ = self._mint(task, "abandonment")
             quads += abandonment_quads(earlier, abandonment, started, owner, ender=task,
@@ -301,7 +306,7 @@ class Measurements(PriorGraphs):
         names = {plant_iri(name).value: name for name in self.plants()}
         return [TaskInfo(node(r, "task"), names.get(node(r, "plant").value, node(r, "plant").value),
                          text(r, "label") if "label" in r else "", text(r, "started"),
-                         text(r, "status"))
+                         text(r, "status"), text(r, "planner") if "planner" in r else "")
                 for r in rows]
 
     def write_execution(
@@ -380,6 +385,12 @@ class Measurements(PriorGraphs):
                 hypothesis=optional_node(r, "hypothesis"), target=optional_node(r, "truss"),
             ))
         return out
+
+    def camera_path(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
+                    ) -> list[Vec3]:
+        """The camera positions ``task``'s skills reached, in the order they were visited."""
+        return [(real(r, "x"), real(r, "y"), real(r, "z"))
+                for r in self._task_select("select_camera_path", task, graphs)]
 
     def executed_skills(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
                         ) -> list[NamedNode]:

@@ -1,0 +1,75 @@
+"""The information-gain planner end to end: same episode, both planners, scored against the
+sampled ground truth; what the planner chose is recorded in the world model."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from reasoner.world_model import WorldModel, open_world_model
+from sim.run import run_episode
+from sim.scenario import find_scenario, load_scenario
+
+WIDTH = 320
+
+
+def _localised(report: dict, scenario: str, episode: int) -> bool:
+    """Every truss of the sampled episode has a concluded position within 6 cm of it."""
+    truth = load_scenario(find_scenario(scenario)).episode(episode).ground_truth()
+    concluded = report["conclusion"]["trusses"] if report["conclusion"] else {}
+    by_name = {iri.rsplit("/", 1)[-1]: p for iri, p in concluded.items()}
+    return all(name in by_name and math.dist(by_name[name], position) <= 0.06
+               for name, position in truth if name is not None)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[dict, str]]:
+    out = {}
+    for planner in ("paper", "infogain"):
+        store = str(tmp_path_factory.mktemp(planner) / "wm")
+        out[planner] = (run_episode("situation_2_1", 0, width=WIDTH, store=store,
+                                    planner=planner), store)
+    return out
+
+
+def test_both_planners_localise_every_truss(runs: dict[str, tuple[dict, str]]) -> None:
+    for report, _ in runs.values():
+        assert report["status"] == "done"
+        assert _localised(report, "situation_2_1", 0)
+
+
+def test_infogain_needs_fewer_viewpoints_and_less_travel(runs: dict[str, tuple[dict, str]]) -> None:
+    paper, infogain = runs["paper"][0], runs["infogain"][0]
+    assert infogain["viewpoints"] < paper["viewpoints"]
+    assert infogain["camera_travel"] < paper["camera_travel"]
+    assert infogain["cost"] < paper["cost"]
+    # the knowledge-driven scan covers the model's truss windows only
+    assert infogain["skills"][0]["viewpoints"] < paper["skills"][0]["viewpoints"]
+
+
+def test_the_planner_and_its_choice_are_in_the_world_model(
+        runs: dict[str, tuple[dict, str]]) -> None:
+    for planner, (report, store) in runs.items():
+        assert report["planner"] == planner
+        with open_world_model(store=store) as wm:
+            assert wm.tasks()[-1].planner == planner
+            _, rows = wm.run_query(_DECISION_ATOMS)
+            atoms = {str(r["atom"].value) for r in rows}
+        chosen = {a for a in atoms if a.startswith("views(")}
+        # only the information-gain planner narrows a look to some of its viewpoints
+        assert bool(chosen) == (planner == "infogain"), chosen
+
+
+_DECISION_ATOMS = """
+PREFIX hg: <https://w3id.org/hypograph/core#>
+SELECT ?atom WHERE { GRAPH ?g { ?d a hg:Decision ; hg:derivedAtom ?atom } }
+"""
+
+
+def test_an_unknown_planner_is_refused() -> None:
+    from reasoner.errors import InputError
+    from reasoner.query_machine import QueryMachine
+
+    with pytest.raises(InputError, match="planner 'greedy'"):
+        QueryMachine(WorldModel(), "three_truss", {}, planner="greedy")
