@@ -33,8 +33,8 @@ from typing import Any, NoReturn
 import pyoxigraph as ox
 
 from reasoner.errors import HypographError, InputError, QueryError, SkillError
-from reasoner.resources import example_queries, example_query, plant_model_path
 from reasoner.planning import DEFAULT_PLANNER, PLANNERS
+from reasoner.resources import example_queries, example_query, plant_model_path
 from reasoner.rule_engine import clingo_application
 from reasoner.store import Row
 from reasoner.validation import validate_file
@@ -609,6 +609,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="3 episodes per situation, small images")
     p.add_argument("--width", type=_width, default=320,
                    help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (height = 3/4)")
+    p.add_argument("--planner", default=DEFAULT_PLANNER, metavar="P[,P]",
+                   help=f"planner(s): {', '.join(PLANNERS)}; several, comma-separated, run on the "
+                        "same episodes, each into OUT/PLANNER/, compared in OUT/planners.md, .csv "
+                        "and .png (default: %(default)s)")
     p.add_argument("--design-time-perception", action="store_true",
                    help="perception as configured at design time (the paper's): do not split "
                         "clusters by the model's tomatoes per truss")

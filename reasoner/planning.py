@@ -17,6 +17,7 @@ Example: two viewpoints 0.5 m apart, reached from a camera 0.25 m from the first
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 
@@ -43,7 +44,7 @@ LookOptions = Callable[[SkillRequest], Sequence[LookOption]]
 
 def travel(path: Sequence[Vec3]) -> float:
     """Length (m) of the straight lines between successive camera positions of ``path``."""
-    return sum(math.dist(a, b) for a, b in zip(path, path[1:], strict=False))
+    return sum(math.dist(a, b) for a, b in itertools.pairwise(path))
 
 
 def cost_seconds(metres: float, viewpoints: int) -> float:

@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 from reasoner.errors import HypographError, InputError
+from reasoner.planning import DEFAULT_PLANNER, PLANNERS
 from reasoner.report import Report
 from sim.paper import paper_rows
 from sim.scenario import load_scenario, shipped_scenarios
@@ -36,12 +37,13 @@ from sim.scenario import load_scenario, shipped_scenarios
 OUTCOMES = ("true", "undetermined", "false", "error")
 
 
-def run_one(path: str, episode: int, width: int, split_merged: bool = True) -> Report:
+def run_one(path: str, episode: int, width: int, split_merged: bool = True,
+            planner: str = DEFAULT_PLANNER) -> Report:
     """Run one episode in a worker; an exception becomes an error record."""
     from sim.run import run_episode
 
     try:
-        return run_episode(path, episode, width=width, split_merged=split_merged)
+        return run_episode(path, episode, width=width, split_merged=split_merged, planner=planner)
     except Exception as error:  # recorded and counted, never silently dropped
         scenario = load_scenario(path)
         return {"scenario": scenario.name, "episode": episode, "error": f"{type(error).__name__}: {error}"}
@@ -80,6 +82,10 @@ class Row:
     seconds_mean: float
     errors: tuple[str, ...] = ()
     """``situation#episode: error`` of each failed episode."""
+    travel_mean: float = math.nan
+    """Camera travel (m) per episode, mean (NaN for reports written before it was recorded)."""
+    cost_mean: float = math.nan
+    """Cost (s) per episode: travel at the camera's speed plus a time per viewpoint, mean."""
 
 
 def _ratio(num: int, den: int, episodes: int) -> float:
@@ -115,7 +121,16 @@ def summarise(situation: str, reports: Sequence[Report]) -> Row:
         viewpoints_mean=mean, viewpoints_std=std if views else math.nan, outcomes=outcomes,
         seconds_mean=sum(r["seconds"]["total"] for r in ok) / len(ok) if ok else math.nan,
         errors=tuple(f"{situation}#{r['episode']}: {r['error']}" for r in reports if "error" in r),
+        travel_mean=_mean([r.get("camera_travel") for r in ok]),
+        cost_mean=_mean([r.get("cost") for r in ok]),
     )
+
+
+def _mean(values: Sequence[float | None]) -> float:
+    """The mean of ``values``; NaN if there is none or one is missing."""
+    if not values or any(v is None for v in values):
+        return math.nan
+    return sum(float(v) for v in values if v is not None) / len(values)
 
 
 def _fmt(value: float, digits: int = 0) -> str:
@@ -265,6 +280,7 @@ def _select(situations: str | None) -> list[tuple[str, Path, int]]:
 def run_experiment(
     out: Path, *, situations: str | None = None, episodes: int | None = None, jobs: int = 2,
     width: int = 320, progress: bool = True, split_merged: bool = True,
+    planner: str = DEFAULT_PLANNER,
 ) -> list[Row]:
     """Run (or resume) the experiment into ``out`` and write its tables and figures."""
     out.mkdir(parents=True, exist_ok=True)
@@ -279,7 +295,7 @@ def run_experiment(
             total=len(todo), desc="episodes", unit="ep", disable=not progress, file=sys.stderr
         ) as bar:
             futures: dict[Future[Report], tuple[str, int]] = {
-                pool.submit(run_one, path, i, width, split_merged): (name, i)
+                pool.submit(run_one, path, i, width, split_merged, planner): (name, i)
                 for name, path, i in todo}
             for future in as_completed(futures):
                 report = future.result()
@@ -293,26 +309,61 @@ def run_experiment(
     write_outputs(out, rows)
     (out / "run.json").write_text(json.dumps({
         "episodes_run": len(todo), "seconds": round(time.perf_counter() - start, 1), "jobs": jobs,
-        "width": width, "split_merged": split_merged}, indent=2))
+        "width": width, "split_merged": split_merged, "planner": planner}, indent=2))
     return rows
 
 
+def planners_of(text: str) -> list[str]:
+    """The planners of ``--planner`` (comma-separated), each once, in the order given.
+
+    Raises:
+        InputError: for a name that is not a planner, or none at all.
+    """
+    names = list(dict.fromkeys(p.strip() for p in text.split(",") if p.strip()))
+    unknown = [p for p in names if p not in PLANNERS]
+    if unknown or not names:
+        raise InputError(f"--planner {text!r}: choose from {', '.join(PLANNERS)} "
+                         "(comma-separated to compare them on the same episodes)")
+    return names
+
+
 def cmd_experiment(args: argparse.Namespace) -> int:
-    """``hypograph experiment``."""
+    """``hypograph experiment``: one planner into ``--out``; several, each into its own folder
+    under it (the same episodes and seeds), and their comparison beside them."""
     episodes = 3 if args.quick and args.episodes is None else args.episodes
     width = 160 if args.quick and args.width == 320 else args.width
     if episodes is not None and episodes < 1:
         raise InputError("--episodes must be at least 1")
+    planners = planners_of(args.planner)
     start = time.perf_counter()
+    by_planner: dict[str, list[Row]] = {}
     try:
-        rows = run_experiment(Path(args.out), situations=args.situations, episodes=episodes,
-                              jobs=args.jobs, width=width,
-                              split_merged=not args.design_time_perception)
+        for planner in planners:
+            folder = Path(args.out) / planner if len(planners) > 1 else Path(args.out)
+            by_planner[planner] = run_experiment(
+                folder, situations=args.situations, episodes=episodes, jobs=args.jobs,
+                width=width, split_merged=not args.design_time_perception, planner=planner)
+        if len(planners) > 1:
+            from sim.comparison import write_comparison
+
+            write_comparison(Path(args.out), by_planner)
     except OSError as error:
         raise HypographError(f"cannot write to {args.out}: {error}") from None
-    print(table_markdown(rows))
-    print(f"wrote {args.out}/episodes.jsonl, table1.md, table1.csv, outcomes.csv, outcomes.png, "
-          f"viewpoints.png in {time.perf_counter() - start:.0f} s")
+    for planner, rows in by_planner.items():
+        if len(planners) > 1:
+            print(f"\n## planner {planner}\n")
+        print(table_markdown(rows))
+    if len(planners) > 1:
+        from sim.comparison import comparison_markdown
+
+        print("\n" + comparison_markdown(by_planner))
+        print(f"wrote {args.out}/<planner>/ (episodes.jsonl, table1.md, …) and "
+              f"{args.out}/planners.md, planners.csv, planners.png "
+              f"in {time.perf_counter() - start:.0f} s")
+    else:
+        print(f"wrote {args.out}/episodes.jsonl, table1.md, table1.csv, outcomes.csv, "
+              f"outcomes.png, viewpoints.png in {time.perf_counter() - start:.0f} s")
+    rows = [r for rs in by_planner.values() for r in rs]
     failed, tests = [e for r in rows for e in r.errors], sum(r.tests for r in rows)
     if failed and len(failed) == tests:
         print(f"hypograph: error: every episode failed ({tests} of {tests}), so the table has no "

@@ -27,7 +27,6 @@ from pyoxigraph import Literal, NamedNode, Quad
 
 from reasoner.errors import MeasurementError
 from reasoner.records import Detection, ExecutionInfo, ExecutionRecord, LookedRegion, TaskInfo
-from skills.types import Vec3
 from reasoner.store import Row
 from reasoner.vocabulary import (
     AGENT_BASE,
@@ -54,6 +53,7 @@ from reasoner.world_model.terms import (
     real,
     text,
 )
+from skills.types import Vec3
 
 
 def default_owner() -> NamedNode:
