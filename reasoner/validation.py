@@ -8,7 +8,9 @@ A plant model is checked in this order, each step only on what the one before le
    cannot compare), then the SHACL shapes of ``ontology/shapes.ttl``;
 3. coherence: ``rules/coherence.lp`` on the model's height windows and spacings: every truss
    keeps a height it can take, and each pair of trusses that contradicts it is named;
-4. owl: consistency with the ontology (HermiT), with ``hypograph validate`` only.
+4. owl: consistency with the ontology, the skill descriptions and the standard ontologies they
+   build on (``ontology/imports/``: SOSA, SSN, PROV-O), with ``hypograph validate`` only: HermiT
+   where Java is installed, else an OWL 2 RL closure (owlrl), whose message names the clash.
 
 Every problem is reported with the file, the node and property it concerns, and a message a
 user can act on; nothing is loaded unless the whole file passes.
@@ -16,10 +18,12 @@ user can act on; nothing is loaded unless the whole file passes.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 import shutil
-import tempfile
 from collections import defaultdict
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
@@ -35,6 +39,9 @@ from reasoner.rule_engine import Fact, atoms, fact, solve
 from reasoner.vocabulary import HG, PREFIXES, RDF_TYPE, TOM
 
 ONTOLOGY_FILES = ("core.ttl", "tomato.ttl")
+OWL_FILES = (*ONTOLOGY_FILES, "skills.ttl", "imports/sosa.ttl", "imports/ssn.ttl",
+             "imports/prov-o.ttl")
+"""What a model is checked for OWL consistency with: ours, and the standards we use, as shipped."""
 _BOM = b"\xef\xbb\xbf"
 _FLOATS = frozenset({"http://www.w3.org/2001/XMLSchema#double",
                      "http://www.w3.org/2001/XMLSchema#float"})
@@ -138,13 +145,6 @@ def _rdflib_graph(quads: list[ox.Quad]) -> rdflib.Graph:
 @cache
 def _ontology_quads() -> tuple[ox.Quad, ...]:
     return tuple(q for name in ONTOLOGY_FILES for q in parse_turtle(ontology_dir() / name))
-
-
-def _ontology_graph() -> rdflib.Graph:
-    graph = rdflib.Graph()
-    for name in ONTOLOGY_FILES:
-        graph.parse(ontology_dir() / name, format="turtle")
-    return graph
 
 
 # --- step 2: what SHACL cannot say, then the shapes ------------------------------------------
@@ -361,43 +361,107 @@ def coherence_violations(quads: list[ox.Quad], base_iri: str | None = None) -> l
 
 # --- step 4: OWL ---------------------------------------------------------------------------
 
+_OWL_IMPORTS = ox.NamedNode("http://www.w3.org/2002/07/owl#imports")
+_PROPERTY_KINDS = {"http://www.w3.org/2002/07/owl#ObjectProperty": "object",
+                   "http://www.w3.org/2002/07/owl#DatatypeProperty": "datatype"}
+_ARTICLES = {"object": "an", "datatype": "a"}
 
-def owl_violations(quads: list[ox.Quad]) -> list[str]:
-    """Check the ontology plus ``quads`` for OWL consistency with owlready2's HermiT reasoner.
 
-    owlready2 cannot read Turtle, so everything is converted to RDF/XML with rdflib first.
-    HermiT needs Java; without it the check is skipped with a note (returned as ``[]``).
+def java_path() -> str | None:
+    """The Java runtime HermiT runs on, or None (then the OWL RL check runs instead)."""
+    return shutil.which("java")
 
-    Raises:
-        InputError: if Java is not installed.
+
+@cache
+def _owl_ontology_quads() -> tuple[ox.Quad, ...]:
+    return tuple(q for name in OWL_FILES for q in parse_turtle(ontology_dir() / name))
+
+
+def _owl_triples(quads: Iterable[ox.Quad]) -> bytes:
+    """The shipped ontologies plus ``quads`` as one N-Triples document, every graph merged.
+
+    Everything imported is merged already (owlready2 would try to download the imports), and
+    literals keep their lexical forms: the world model's millisecond ``xsd:dateTime`` stays one
+    (HermiT rejects finer ones).
     """
-    if shutil.which("java") is None:
-        raise InputError("the OWL consistency check needs Java (install a JRE, or use --no-owl)")
+    triples = {q.triple for q in (*_owl_ontology_quads(), *quads) if q.predicate != _OWL_IMPORTS}
+    return ox.serialize(sorted(triples, key=str), format=ox.RdfFormat.N_TRIPLES) or b""
+
+
+def owl_violations(quads: Iterable[ox.Quad], base_iri: str | None = None) -> list[str]:
+    """Check ``quads`` for OWL consistency with the ontology, the skills and their imports.
+
+    First, what OWL 2 DL requires of the data itself: an object property has resources as
+    values and a datatype property literals (a literal ``sosa:phenomenonTime`` is no time entity).
+    Then with Java, HermiT (owlready2) decides OWL 2 DL consistency and names the unsatisfiable
+    classes. Without Java, an OWL 2 RL closure (owlrl) runs instead: it finds the clashes its
+    rules can derive (disjoint classes sharing an individual, a functional property with two
+    values…) and names each; an ontology it passes may still be inconsistent in OWL 2 DL.
+    ``base_iri`` abbreviates the plant's own IRIs in messages.
+    """
+    quads = list(quads)
+    kinds = property_kind_violations(quads, base_iri)
+    if kinds:
+        return kinds
+    data = _owl_triples(quads)
+    if java_path() is None:
+        return _owl_rl_violations(data, base_iri)
+    return _hermit_violations(data)
+
+
+def property_kind_violations(quads: Iterable[ox.Quad], base_iri: str | None = None) -> list[str]:
+    """One line per value of the wrong kind: a literal of an object property, or a resource of a
+    datatype property, as the ontology and its imports declare them."""
+    quads = list(quads)
+    declared: dict[str, str] = {}  # property IRI -> "object" or "datatype"
+    for quad in (*_owl_ontology_quads(), *quads):
+        if quad.predicate == RDF_TYPE and isinstance(quad.object, ox.NamedNode):
+            kind = _PROPERTY_KINDS.get(quad.object.value)
+            if kind is not None and isinstance(quad.subject, ox.NamedNode):
+                declared[quad.subject.value] = kind
+    lines = set()
+    for quad in quads:
+        kind = declared.get(quad.predicate.value)
+        literal = isinstance(quad.object, ox.Literal)
+        if (kind == "object" and literal) or (kind == "datatype" and not literal):
+            wanted = "an IRI or a blank node" if literal else "a literal"
+            lines.add(f"OWL: node {_ox_short(quad.subject, base_iri)}, property "
+                      f"{_ox_short(quad.predicate, base_iri)}: {_ARTICLES[kind]} {kind} property "
+                      f"takes {wanted}, not {_ox_short(quad.object, base_iri)}")
+    return sorted(lines)
+
+
+def _hermit_violations(data: bytes) -> list[str]:
     import owlready2
 
-    # rdflib would rewrite an xsd:dateTime to microseconds, which HermiT rejects: keep the
-    # lexical forms as written (the world model writes milliseconds)
-    normalize, rdflib.NORMALIZE_LITERALS = rdflib.NORMALIZE_LITERALS, False
+    world = owlready2.World()
+    onto = world.get_ontology("https://w3id.org/hypograph/checked#")
+    # owlready2 warns on stderr of punned terms of the standards (prov:wasRevisionOf is both an
+    # annotation and an object property): nothing the user can act on
+    with contextlib.redirect_stderr(io.StringIO()):
+        onto.load(fileobj=io.BytesIO(data), format="ntriples")
     try:
-        graph = _ontology_graph() + _rdflib_graph(quads)
-    finally:
-        rdflib.NORMALIZE_LITERALS = normalize
-    # everything imported is merged already; owlready2 would try to download the imports
-    graph.remove((None, rdflib.OWL.imports, None))
-    with tempfile.TemporaryDirectory() as tmp:
-        xml = Path(tmp) / "model.owl"
-        graph.serialize(destination=str(xml), format="xml")
-        world = owlready2.World()
-        onto = world.get_ontology(xml.as_uri()).load()
-        try:
-            with onto:
-                owlready2.sync_reasoner_hermit(world, infer_property_values=False, debug=0)
-        except owlready2.OwlReadyInconsistentOntologyError:
-            inconsistent = [str(c.iri) for c in world.inconsistent_classes()]
-            detail = f" (unsatisfiable: {', '.join(inconsistent)})" if inconsistent else ""
-            return [f"OWL: the model is inconsistent with the ontology{detail}"]
-        unsat = [str(c.iri) for c in world.inconsistent_classes() if str(c.iri) != str(owlready2.Nothing.iri)]
-    return [f"OWL: class {iri} is unsatisfiable" for iri in unsat]
+        with onto:
+            owlready2.sync_reasoner_hermit(world, infer_property_values=False, debug=0)
+    except owlready2.OwlReadyInconsistentOntologyError:
+        inconsistent = [str(c.iri) for c in world.inconsistent_classes()]
+        detail = f" (unsatisfiable: {', '.join(inconsistent)})" if inconsistent else ""
+        return [f"OWL: the model is inconsistent with the ontology{detail} (HermiT)"]
+    unsat = [str(c.iri) for c in world.inconsistent_classes()
+             if str(c.iri) != str(owlready2.Nothing.iri)]
+    return [f"OWL: class {iri} is unsatisfiable (HermiT)" for iri in unsat]
+
+
+def _owl_rl_violations(data: bytes, base_iri: str | None) -> list[str]:
+    import owlrl
+
+    graph = rdflib.Graph()
+    graph.parse(data=data.decode(), format="nt")
+    closure = owlrl.OWLRL_Semantics(graph, False, False, rdfs=False)
+    closure.closure()
+    return [f"OWL: the model is inconsistent with the ontology: {_abbreviate(message, base_iri)} "
+            "(OWL 2 RL rules; install Java for the complete check with HermiT)"
+            for message in sorted(closure.error_messages)]
 
 
 # --- the whole check -------------------------------------------------------------------------
@@ -437,8 +501,8 @@ def validate_file(
         report.violations += violations
         report.checks += checks
     if owl:
-        report.violations += owl_violations(quads)
-        report.checks.append("owl")
+        report.violations += owl_violations(quads, base_iri)
+        report.checks.append("owl" if java_path() is not None else "owl rl")
     return report
 
 

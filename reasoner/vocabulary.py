@@ -52,8 +52,7 @@ TOM = Namespace(
 )
 SOSA = Namespace(
     "http://www.w3.org/ns/sosa/",
-    """Observation Sensor madeBySensor hasFeatureOfInterest hasResult phenomenonTime
-    resultTime""",
+    "Observation Sensor madeBySensor hasFeatureOfInterest hasResult resultTime",
 )
 PROV = Namespace(
     "http://www.w3.org/ns/prov#",

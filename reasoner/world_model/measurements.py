@@ -178,7 +178,7 @@ def execution_quads(
         detections: the IRI and sequence number of each of ``record.detections``, in order;
             each becomes a ``sosa:Observation`` whose result is a geometric connection from the
             robot base frame.
-        ended: when the execution ended (also the detections' phenomenon time).
+        ended: when the execution ended (also the detections' sosa:resultTime).
     """
     if len(detections) != len(record.detections):
         raise ValueError(f"{len(record.detections)} detections need as many IRIs, "
@@ -225,7 +225,7 @@ def execution_quads(
             Quad(det, PROV.wasGeneratedBy, execution, g), Quad(det, HG.sequence, Literal(k), g),
             Quad(det, SOSA.madeBySensor, CAMERA, g),
             Quad(det, SOSA.hasFeatureOfInterest, TOM.Truss, g),
-            Quad(det, SOSA.hasResult, result, g), Quad(det, SOSA.phenomenonTime, ended, g),
+            Quad(det, SOSA.hasResult, result, g), Quad(det, SOSA.resultTime, ended, g),
             Quad(det, HG.tomatoCount, Literal(int(d.tomatoes)), g),
             Quad(result, RDF_TYPE, HG.GeometricConnection, g),
             Quad(result, HG.source, ROBOT_FRAME, g), Quad(result, HG.target, det, g),

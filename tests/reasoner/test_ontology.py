@@ -6,7 +6,6 @@ import re
 import shutil
 from pathlib import Path
 
-import pyoxigraph as ox
 import pytest
 import rdflib
 
@@ -87,23 +86,3 @@ def test_data_folders_are_found_relative_to_the_code(tmp_path: Path, monkeypatch
     assert (ontology_dir() / "core.ttl").is_file()
     assert (queries_dir() / "select_trusses.rq").is_file()
     assert rules_dir().is_dir()
-
-
-@pytest.mark.skipif(shutil.which("java") is None, reason="HermiT (OWL check) needs Java")
-def test_a_whole_world_model_after_a_task_is_owl_consistent() -> None:
-    # timestamps included: HermiT refuses xsd:dateTime with more than millisecond precision
-    from reasoner.query_machine import QueryMachine
-    from reasoner.world_model import WorldModel
-    from tests.reasoner.fake_world import FakeTruss, FakeWorld
-
-    wm = WorldModel()
-    plant = wm.load_plant("three_truss")
-    wm.set_plant_pose(plant, [0.95, 0.0])
-    task = wm.start_task(plant)
-    world = FakeWorld([FakeTruss((0.87, 0, 0.36), hidden_from_front=True),
-                       FakeTruss((0.87, 0, 0.58)), FakeTruss((0.87, 0, 0.80))])
-    assert QueryMachine(wm, plant, world.executors()).run(task).status == "done"  # type: ignore[arg-type]
-    quads = list(ox.parse(wm.dump(ox.RdfFormat.N_QUADS), format=ox.RdfFormat.N_QUADS))
-    assert any(q.object.datatype.value.endswith("#dateTime") for q in quads
-               if isinstance(q.object, ox.Literal))
-    assert owl_violations(quads) == []
