@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from scipy.spatial.transform import Rotation
 
 from reasoner.errors import InputError
 
@@ -53,24 +54,22 @@ class Position:
 
 
 def quaternion_matrix(q: Sequence[float]) -> Vector:
-    """Rotation matrix of a unit quaternion given as (x, y, z, w)."""
-    x, y, z, w = (float(v) for v in q)
-    norm = np.sqrt(x * x + y * y + z * z + w * w)
+    """Rotation matrix of a quaternion given as (x, y, z, w), as stored (normalised first).
+
+    Raises:
+        InputError: the quaternion is zero or not finite, so no rotation.
+    """
+    values = np.asarray(q, dtype=float)
+    norm = float(np.linalg.norm(values))
     if not np.isfinite(norm) or norm < 1e-9:
         raise InputError(f"quaternion {tuple(q)} is not a rotation")
-    x, y, z, w = x / norm, y / norm, z / norm, w / norm
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    return np.asarray(Rotation.from_quat(values).as_matrix(), dtype=float)  # scalar last
 
 
 def yaw_quaternion(yaw: float) -> tuple[float, float, float, float]:
     """The quaternion (x, y, z, w) of a rotation by ``yaw`` radians about z."""
-    return (0.0, 0.0, float(np.sin(yaw / 2.0)), float(np.cos(yaw / 2.0)))
+    x, y, z, w = Rotation.from_euler("z", yaw).as_quat()
+    return float(x), float(y), float(z), float(w)
 
 
 class FrameGraph:

@@ -15,55 +15,30 @@ from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
+from scipy.spatial.transform import Rotation
 
 FloatArray = npt.NDArray[np.float64]
 
 
 def rpy_matrix(roll: float, pitch: float, yaw: float) -> FloatArray:
     """Rotation matrix of URDF fixed-axis roll, pitch, yaw (``Rz(yaw) Ry(pitch) Rx(roll)``)."""
-    cr, sr = np.cos(roll), np.sin(roll)
-    cp, sp = np.cos(pitch), np.sin(pitch)
-    cy, sy = np.cos(yaw), np.sin(yaw)
-    rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
-    ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
-    rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
-    return np.asarray(rz @ ry @ rx, dtype=np.float64)
+    return np.asarray(Rotation.from_euler("xyz", [roll, pitch, yaw]).as_matrix(), dtype=np.float64)
 
 
 def axis_angle_matrix(axis: FloatArray, angle: float) -> FloatArray:
-    """Rotation matrix of ``angle`` radians about the unit vector ``axis`` (Rodrigues)."""
-    x, y, z = axis
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.asarray(np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k),
-                      dtype=np.float64)
+    """Rotation matrix of ``angle`` radians about the unit vector ``axis``."""
+    return np.asarray(Rotation.from_rotvec(np.asarray(axis, dtype=np.float64) * angle)
+                      .as_matrix(), dtype=np.float64)
 
 
 def rotation_vector(rotation: FloatArray) -> FloatArray:
     """The axis-angle vector (axis times angle) of a rotation matrix."""
-    cos_angle = np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0)
-    angle = float(np.arccos(cos_angle))
-    skew = np.array(
-        [
-            rotation[2, 1] - rotation[1, 2],
-            rotation[0, 2] - rotation[2, 0],
-            rotation[1, 0] - rotation[0, 1],
-        ]
-    )
-    if angle < 1e-9:
-        return 0.5 * skew
-    if np.pi - angle < 1e-6:
-        # Near a half turn the skew part vanishes; take the axis from the symmetric part.
-        axis = np.sqrt(np.clip((np.diag(rotation) + 1.0) / 2.0, 0.0, None))
-        signs = np.sign(skew)
-        axis = np.where(signs != 0, axis * signs, axis)
-        return np.asarray(axis / np.linalg.norm(axis) * angle, dtype=np.float64)
-    return np.asarray(skew * (angle / (2.0 * np.sin(angle))), dtype=np.float64)
+    return np.asarray(Rotation.from_matrix(rotation).as_rotvec(), dtype=np.float64)
 
 
 def rotation_angle(a: FloatArray, b: FloatArray) -> float:
     """The angle in radians of the rotation that takes orientation ``b`` to ``a``."""
-    cos_angle = (np.trace(a @ b.T) - 1.0) / 2.0
-    return float(np.arccos(np.clip(cos_angle, -1.0, 1.0)))
+    return float(Rotation.from_matrix(a @ b.T).magnitude())
 
 
 @dataclass(frozen=True)
@@ -111,6 +86,7 @@ class SerialChain:
         self.lower = np.array([j.lower for j in movable])
         self.upper = np.array([j.upper for j in movable])
         self.names = tuple(j.name for j in movable)
+        self._axes = np.array([j.axis for j in movable])
 
     @property
     def dof(self) -> int:
@@ -125,17 +101,15 @@ class SerialChain:
         pose = self.base.copy()
         axes: list[FloatArray] = []
         origins: list[FloatArray] = []
-        i = 0
+        turns = iter(Rotation.from_rotvec(self._axes * np.asarray(q)[:, None]).as_matrix())
         for joint in self.joints:
             pose = pose @ joint.origin
             if joint.movable:
-                axis = pose[:3, :3] @ joint.axis
-                axes.append(axis)
+                axes.append(pose[:3, :3] @ joint.axis)
                 origins.append(pose[:3, 3].copy())
                 step = np.eye(4)
-                step[:3, :3] = axis_angle_matrix(joint.axis, float(q[i]))
+                step[:3, :3] = next(turns)
                 pose = pose @ step
-                i += 1
         return pose, np.array(axes), np.array(origins)
 
     def jacobian(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
