@@ -32,7 +32,7 @@ from pyoxigraph import NamedNode
 from reasoner.errors import HypographError, InputError
 from reasoner.records import Detection, ExecutionInfo, HypothesisInfo
 from reasoner.report import short
-from reasoner.vocabulary import local_name
+from reasoner.vocabulary import ROBOT_FRAME, local_name
 from reasoner.world_model import WorldModel
 from reasoner.world_model.views import (
     Connection,
@@ -121,7 +121,7 @@ def _connection_label(c: Connection) -> str:
 
 
 def _object_label(o: ModelObject) -> str:
-    name = "robot base frame" if o.iri.value.endswith("/robot/base") else local_name(o.iri)
+    name = "robot base frame" if o.iri == ROBOT_FRAME else local_name(o.iri)
     return f"{name}\nrank {o.rank}" if o.rank is not None else name
 
 
