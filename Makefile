@@ -24,6 +24,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/worldmodel.py --quick
 	$(BIN)/python bench/association.py --quick
 	$(BIN)/python bench/episode.py --quick
+	$(BIN)/python bench/ik.py --quick
 
 experiment: $(STAMP)
 	$(BIN)/hypograph experiment --jobs 2 --out results

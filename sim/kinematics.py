@@ -1,10 +1,11 @@
 """Forward and inverse kinematics of a serial arm, read from its URDF.
 
-pybullet's own ``calculateInverseKinematics`` often stops in a local minimum for full 6-D camera
-poses, and calling it through the Python binding many times is slow. This module reads the joint
-chain from the URDF once and solves the pose in numpy with damped least squares and a few
-deterministic restarts; :mod:`sim.robot` then checks the answer against pybullet's own forward
-kinematics, so a wrong solution here can only cause a reported "unreachable", never a faked move.
+:class:`SerialChain` reads the joint chain (names, axes, limits) from the URDF once; the arm
+takes its joint limits from it. Its damped-least-squares IK with deterministic restarts, in
+numpy, is the alternative to pybullet's own solver (``sim.robot.ArmConfig.ik = "dls"``):
+``bench/ik.py`` finds both reach the same 99 of 120 camera poses, pybullet's about 5 times as
+fast, so the arm uses pybullet's. :mod:`sim.robot` checks every answer against pybullet's forward
+kinematics, so a wrong solution can only cause a reported "unreachable", never a faked move.
 """
 
 from __future__ import annotations

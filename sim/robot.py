@@ -1,10 +1,13 @@
 """The arm that carries the camera: a KUKA LBR iiwa from ``pybullet_data`` on a pedestal.
 
-Moving the camera is kinematic: inverse kinematics (:mod:`sim.kinematics`), then the joints are
-set. A move is accepted only if pybullet's own forward kinematics puts the camera within the
-tolerances of the requested pose; otherwise it is reported unreachable and the arm stays where it
-was. The camera pose is always read back from pybullet's link state, so an image is rendered from
-where the camera really is, not from where it was asked to be.
+Moving the camera is kinematic: inverse kinematics, then the joints are set. The solver is
+pybullet's own ``calculateInverseKinematics`` from a few deterministic seed configurations (the
+damped-least-squares solver of :mod:`sim.kinematics` is the alternative, ``ArmConfig.ik =
+"dls"``; ``bench/ik.py`` compares them). A move is accepted only if pybullet's forward kinematics
+puts the camera within the tolerances of the requested pose; otherwise it is reported
+unreachable and the arm stays where it was. The camera pose is always read back from pybullet's
+link state, so an image is rendered from where the camera really is, not from where it was asked
+to be.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 import pybullet_data
+from scipy.spatial.transform import Rotation
 
 from sim.bullet import p
 from sim.kinematics import SerialChain, rotation_angle
@@ -46,6 +50,9 @@ class ArmConfig:
         position_tolerance: largest accepted camera position error (m).
         orientation_tolerance: largest accepted camera orientation error (rad).
         restarts: number of extra, fixed pseudo-random IK seeds.
+        ik: the inverse-kinematics solver: ``"pybullet"`` (its own, from each seed in turn until
+            one reaches the tolerances) or ``"dls"`` (:class:`sim.kinematics.SerialChain`).
+        ik_iterations: the iterations pybullet's solver may take from one seed.
     """
 
     urdf: str = "kuka_iiwa/model.urdf"
@@ -55,6 +62,8 @@ class ArmConfig:
     position_tolerance: float = 0.01
     orientation_tolerance: float = math.radians(3.0)
     restarts: int = 4
+    ik: str = "pybullet"
+    ik_iterations: int = 200
 
 
 _REST_POSES = (
@@ -110,6 +119,12 @@ class Arm:
                         if p.getJointInfo(self.body, j, physicsClientId=client)[12].decode()
                         == self.config.tip_link)
         self._mount_inverse = np.linalg.inv(self.config.camera_mount)
+        if self.config.ik not in ("pybullet", "dls"):
+            raise ValueError(f"unknown IK solver {self.config.ik!r} (pybullet or dls)")
+        movable = [j for j in range(p.getNumJoints(self.body, physicsClientId=client))
+                   if p.getJointInfo(self.body, j, physicsClientId=client)[2] != p.JOINT_FIXED]
+        # pybullet's IK answers one value per movable joint, in joint-index order
+        self._ik_order = [movable.index(j) for j in self.joints]
         rng = np.random.default_rng(0)
         self._random_seeds = [rng.uniform(self.chain.lower, self.chain.upper)
                               for _ in range(self.config.restarts)]
@@ -146,9 +161,11 @@ class Arm:
         tip_target = target @ self._mount_inverse
         heading = math.atan2(position[1], position[0])
         seeds = [np.array((heading, *rest[1:])) for rest in _REST_POSES] + self._random_seeds
-        solution = self.chain.solve(tip_target, seeds)
         previous = self.joint_values()
-        self.set_joints(solution.joints)
+        if self.config.ik == "dls":
+            self.set_joints(self.chain.solve(tip_target, seeds).joints)
+        else:
+            self.set_joints(self._bullet_ik(tip_target, target, seeds))
         actual = self.camera_pose()
         position_error = float(np.linalg.norm(actual[:3, 3] - target[:3, 3]))
         orientation_error = rotation_angle(actual[:3, :3], rotation)
@@ -161,3 +178,31 @@ class Arm:
             f"out of reach: best IK leaves {position_error * 100:.1f} cm and "
             f"{math.degrees(orientation_error):.1f} deg error",
         )
+
+    def _bullet_ik(self, tip_target: FloatArray, target: FloatArray,
+                   seeds: list[FloatArray]) -> FloatArray:
+        """pybullet's IK from each seed in turn: the first solution whose camera pose is within
+        the tolerances of ``target``, else the one nearest to it."""
+        position = tip_target[:3, 3].tolist()
+        orientation = Rotation.from_matrix(tip_target[:3, :3]).as_quat().tolist()  # x, y, z, w
+        lower, upper = self.chain.lower, self.chain.upper
+        best, best_cost = seeds[0], math.inf
+        for seed in seeds:
+            self.set_joints(seed)  # the solver starts from the arm's current configuration
+            answer = p.calculateInverseKinematics(
+                self.body, self.tip, position, orientation, lowerLimits=lower.tolist(),
+                upperLimits=upper.tolist(), jointRanges=(upper - lower).tolist(),
+                restPoses=seed.tolist(), maxNumIterations=self.config.ik_iterations,
+                residualThreshold=1e-5, physicsClientId=self.client)
+            q = np.clip(np.asarray(answer, dtype=np.float64)[self._ik_order], lower, upper)
+            self.set_joints(q)
+            actual = self.camera_pose()
+            position_error = float(np.linalg.norm(actual[:3, 3] - target[:3, 3]))
+            orientation_error = rotation_angle(actual[:3, :3], target[:3, :3])
+            if (position_error <= self.config.position_tolerance
+                    and orientation_error <= self.config.orientation_tolerance):
+                return q
+            cost = position_error + 0.3 * orientation_error  # 1 degree weighs like 5 mm
+            if cost < best_cost:
+                best, best_cost = q, cost
+        return best
