@@ -75,8 +75,7 @@ class _Parser(argparse.ArgumentParser):
 def _store_options(parser: argparse.ArgumentParser, *, creates: bool = True) -> None:
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--store", metavar="PATH",
-                       help="on-disk store folder (created if missing; default: an in-memory "
-                       "store)" if creates else
+                       help="on-disk store folder (created if missing)" if creates else
                        "on-disk store folder (must exist: this command only reads)")
     where.add_argument("--endpoint", metavar="URL", type=_endpoint,
                        help="SPARQL 1.1 endpoint, e.g. http://127.0.0.1:7878")
