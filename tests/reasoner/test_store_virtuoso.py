@@ -11,7 +11,7 @@ import pyoxigraph as ox
 import pytest
 
 from reasoner.query_machine import QueryMachine
-from reasoner.store import RemoteStore
+from reasoner.store import LocalStore, RemoteStore
 from reasoner.vocabulary import plant_iri
 from reasoner.world_model import WorldModel
 from tests.reasoner.fake_world import FakeTruss, FakeWorld
@@ -65,3 +65,21 @@ def test_a_task_runs_to_its_conclusion_on_virtuoso(virtuoso_server: str) -> None
         wm.start_task(plant))
     assert outcome.status == "done" and world.calls == ["scan", "look_around"]
     assert [h.state for h in wm.hypotheses(outcome.task)] == ["superseded", "confirmed"]
+
+
+@pytest.mark.parametrize("fmt", [ox.QueryResultsFormat.JSON, ox.QueryResultsFormat.TSV])
+def test_query_results_from_virtuoso_are_the_document_the_embedded_store_writes(
+    virtuoso_server: str, fmt: ox.QueryResultsFormat
+) -> None:
+    base = f"http://example.org/{_unique('results')}/"
+    g, p = ox.NamedNode(base + "g"), ox.NamedNode(base + "p")
+    xsd = "http://www.w3.org/2001/XMLSchema#"
+    quads = [ox.Quad(ox.NamedNode(base + "s"), p, ox.Literal("1", datatype=ox.NamedNode(xsd + "integer")), g),
+             ox.Quad(ox.NamedNode(base + "t"), p, ox.Literal("chez", language="fr"), g),
+             ox.Quad(ox.NamedNode(base + "u"), p, ox.Literal("0.25", datatype=ox.NamedNode(xsd + "double")), g)]
+    query = "SELECT ?g ?p ?s ?o WHERE { GRAPH ?g { ?s ?p ?o } } ORDER BY ?s"
+    documents = []
+    for store in (LocalStore(), RemoteStore(virtuoso_server)):
+        store.insert(quads)
+        documents.append(store.select_serialized(query, fmt, substitutions={"g": g, "p": p}))
+    assert documents[0] == documents[1]
