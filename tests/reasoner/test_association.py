@@ -15,12 +15,14 @@ SKILL_A = ox.NamedNode("https://w3id.org/hypograph/skill/a")
 SKILL_B = ox.NamedNode("https://w3id.org/hypograph/skill/b")
 
 
-def _task(wm: WorldModel, heights: list[float], *, radial: float = 0.08) -> ox.NamedNode:
+def _task(wm: WorldModel, heights: list[float], *, radial: float = 0.08,
+          tomatoes: list[int] | None = None) -> ox.NamedNode:
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
     task = wm.start_task(plant)
+    counts = tomatoes or [8] * len(heights)
     wm.write_execution(task, ExecutionRecord(skill=SKILL_A, detections=[
-        DetectionRecord((0.95 - radial, 0.0, z), 0.03, 8) for z in heights]))
+        DetectionRecord((0.95 - radial, 0.0, z), 0.03, n) for z, n in zip(heights, counts, strict=True)]))
     return task
 
 
@@ -53,6 +55,26 @@ def test_hitting_the_hypothesis_bound_warns_and_names_it(any_wm: WorldModel,
         outcome = Associator(wm, "three_truss", max_hypotheses=1).associate(task)
     assert outcome.bound_reached and len(outcome.hypotheses) == 1
     assert "bound of 1 hypotheses (max_hypotheses)" in caplog.text
+
+
+def test_exactly_as_many_hypotheses_as_the_bound_is_a_complete_family(any_wm: WorldModel) -> None:
+    outcome = Associator(any_wm, "three_truss", max_hypotheses=2).associate(
+        _task(any_wm, [0.465, 0.665]))
+    assert len(outcome.hypotheses) == 2 and not outcome.bound_reached
+    assert outcome.incomplete is None
+
+
+@pytest.mark.parametrize(("count", "outlier"), [(16, True), (12, False)])
+def test_a_cluster_with_more_tomatoes_than_the_model_allows_is_two_trusses_not_one(
+    memory_wm: WorldModel, count: int, outlier: bool
+) -> None:
+    # the model's trusses carry 6-10 tomatoes, and a cluster may count 2 more (a tomato tracked
+    # twice): 16 are two trusses merged, 12 may be one
+    task = _task(memory_wm, [0.375, 0.605, 0.835], tomatoes=[8, count, 8])
+    (record,) = Associator(memory_wm, "three_truss").associate(task).records
+    middle = memory_wm.detections(task)[1].iri
+    assert (middle in record.outliers) is outlier
+    assert (middle in record.associations) is not outlier
 
 
 def test_evidence_that_rules_out_every_matching_gives_no_consistent_hypothesis(

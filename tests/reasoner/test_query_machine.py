@@ -111,6 +111,15 @@ def test_a_look_whose_upper_viewpoint_is_out_of_reach_refutes_nothing_above_what
     assert empty == [pytest.approx((0.28, 0.29))]
 
 
+def test_an_empty_look_says_empty_only_where_the_camera_covered_it(memory_wm: WorldModel) -> None:
+    # plant at z 0: plant-frame and robot-frame heights agree; a look at 0.40-0.50 m
+    machine = QueryMachine(memory_wm, "three_truss", {})
+    assert machine.seen_empty((0.40, 0.50), None) == []
+    assert machine.seen_empty((0.40, 0.50), [(0.20, 0.30)]) == []     # the bands missed it
+    assert machine.seen_empty((0.40, 0.50), [(0.20, 0.30), (0.45, 0.70)]) == [
+        pytest.approx((0.45, 0.50))]
+
+
 def test_a_four_truss_plant_runs_with_no_code_change(any_wm: WorldModel) -> None:
     world = FakeWorld([FakeTruss((0.87, 0, 0.30)), FakeTruss((0.87, 0, 0.50)),
                        FakeTruss((0.87, 0, 0.70), hidden_from_front=True),
