@@ -32,10 +32,11 @@ from sim.robot import Arm, ArmConfig
 
 STEM = (0.95, 0.0)
 SOLVERS = ("pybullet", "dls")
+Point = tuple[float, float, float]
+Pose = tuple[Point, Point]  # camera position, the point it looks at
 
 
-def camera_poses(count: int, seed: int = 7) -> list[tuple[tuple[float, float, float],
-                                                          tuple[float, float, float]]]:
+def camera_poses(count: int, seed: int = 7) -> list[Pose]:
     """``count`` (position, look-at) pairs around the stem, the same for every solver."""
     rng = np.random.default_rng(seed)
     poses = []
@@ -49,12 +50,13 @@ def camera_poses(count: int, seed: int = 7) -> list[tuple[tuple[float, float, fl
     return poses
 
 
-def run(solver: str, poses: list) -> tuple[list[bool], list[float]]:
+def run(solver: str, poses: list[Pose]) -> tuple[list[bool], list[float]]:
     """Which poses the solver reached, and the seconds each move took."""
     client = p.connect(p.DIRECT)
     try:
         arm = Arm(client, ArmConfig(ik=solver))
-        reached, seconds = [], []
+        reached: list[bool] = []
+        seconds: list[float] = []
         for position, look_at in poses:
             start = time.perf_counter()
             reached.append(arm.move_camera(position, look_at).reached)
