@@ -23,10 +23,11 @@ SVG = "{http://www.w3.org/2000/svg}"
 
 
 @pytest.fixture
-def episode() -> tuple[WorldModel, NamedNode, list[NamedNode], list[NamedNode]]:
+def episode(any_wm: WorldModel) -> tuple[WorldModel, NamedNode, list[NamedNode], list[NamedNode]]:
     """A task after a scan (two detections), one family of two hypotheses, and a look at truss1
-    that saw nothing where the first hypothesis predicts it: that hypothesis is refuted."""
-    wm = WorldModel()
+    that saw nothing where the first hypothesis predicts it: that hypothesis is refuted. On the
+    embedded store and on an endpoint: the picture's queries run on both."""
+    wm = any_wm
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0, 0.0])
     task = wm.start_task(plant, "two hypotheses, one refuted")
