@@ -25,7 +25,7 @@ from pyoxigraph import NamedNode
 
 from reasoner.records import SkillDescription
 from reasoner.rule_engine import Fact, fact
-from reasoner.skill_request import LookOption, SkillRequest, look_request
+from reasoner.skill_request import LookOption, SkillRequest, confirm_request, look_request
 from reasoner.world_model import WorldModel
 from skills.types import Vec3
 
@@ -76,6 +76,27 @@ def look_option_facts(
             seconds = cost_seconds(travel(path), len(option.positions))
             facts.append(fact("look_option", hypothesis.value, truss.value, _term(option.name),
                               round(lo * 1000), round(hi * 1000), max(1, round(seconds * 100))))
+    return facts, named
+
+
+def confirm_option_facts(
+    wm: WorldModel, plant: str, skill: SkillDescription, options: LookOptions,
+    matched: Sequence[tuple[NamedNode, NamedNode, float]], camera: Vec3 | None,
+) -> tuple[list[Fact], dict[str, LookOption]]:
+    """The ``confirm_option/3`` facts of ``skill`` for each matched ``(detection, truss,
+    height)`` (height in the plant frame, m): what a look aimed at the detection would cost from
+    each of its viewpoint sets, and the options by name. Which detections are weak enough to
+    confirm, the rules decide."""
+    facts: list[Fact] = []
+    named: dict[str, LookOption] = {}
+    for detection, truss, height in matched:
+        request = confirm_request(wm, plant, skill, truss, detection, height)
+        for option in options(request):
+            named[option.name] = option
+            path = ([] if camera is None else [camera]) + list(option.positions)
+            seconds = cost_seconds(travel(path), len(option.positions))
+            facts.append(fact("confirm_option", detection.value, _term(option.name),
+                              max(1, round(seconds * 100))))
     return facts, named
 
 

@@ -28,11 +28,17 @@ from reasoner.association import (
     mm,
 )
 from reasoner.errors import InputError, RuleError, SkillError
-from reasoner.planning import PLANNERS, LookOptions, look_option_facts
+from reasoner.planning import PLANNERS, LookOptions, confirm_option_facts, look_option_facts
 from reasoner.records import DetectionRecord, ExecutionRecord, LookedRegion, SkillDescription
 from reasoner.resources import rule_file
 from reasoner.rule_engine import AnswerSet, Fact, Value, atoms, constant, fact, solve
-from reasoner.skill_request import LookOption, SkillRequest, look_request, scan_request
+from reasoner.skill_request import (
+    LookOption,
+    SkillRequest,
+    confirm_request,
+    look_request,
+    scan_request,
+)
 from reasoner.vocabulary import local_name
 from reasoner.world_model import WorldModel
 
@@ -44,7 +50,7 @@ DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_dete
                     "select_family_inputs", "select_current_family", "select_family_state",
                     "select_looked_regions")
 SHOWN = ("refuted", "concluded", "associate", "done", "done_with", "undetermined", "continue",
-         "next", "no_consistent", "cut_short", "chosen", "views", "score")
+         "next", "no_consistent", "cut_short", "chosen", "views", "score", "confirm", "weak", "unconfirmed")
 """The atoms of ``decide.lp`` a decision record keeps (the rest follow from them)."""
 
 
@@ -170,6 +176,8 @@ class QueryMachine:
         self._regions: dict[str, LookedRegion] = {}
         self._family: NamedNode | None = None
         self._options: dict[str, LookOption] = {}
+        self._heights: dict[str, float] = {}
+        self._matched: set[NamedNode] = set()
 
     # --- facts ------------------------------------------------------------------------------
 
@@ -187,6 +195,9 @@ class QueryMachine:
             facts += [fact("truss", t.iri.value, t.rank) for t in self.wm.trusses(self.plant)]
             facts += [fact("required", t.value) for t in self.wm.required_trusses(self.plant)]
             facts.append(fact("planner", constant(self.planner)))
+            facts.append(fact("reobserve_radius", mm(self.reobserve_radius)))
+            facts += [fact("tomato_min", t.iri.value, t.tomatoes_min)
+                      for t in self.wm.trusses(self.plant) if t.tomatoes_min is not None]
             self._prior = facts
         return self._prior
 
@@ -204,6 +215,7 @@ class QueryMachine:
             if current.incomplete is not None:
                 facts.append(fact("incomplete", current.iri.value, constant(current.incomplete)))
         predicted = []
+        matched: dict[NamedNode, NamedNode] = {}
         for h in self.wm.family_state(task):
             facts.append(fact("hypothesis", h.iri.value, h.family.value))
             facts += [fact("assoc", h.iri.value, d.value, t.value)
@@ -211,8 +223,12 @@ class QueryMachine:
             facts += [fact("predicted", h.iri.value, t.value, mm(lo), mm(hi))
                       for t, (lo, hi) in h.predicted.items()]
             predicted += [(h.iri, t, r) for t, r in h.predicted.items()]
-        if self.planner == "infogain" and self.look_options is not None and predicted:
-            facts += self._look_option_facts(task, graphs, predicted)
+            for d, t in h.associations.items():
+                if d not in matched or t.value < matched[d].value:
+                    matched[d] = t
+        self._matched = set(matched)
+        if self.planner == "infogain" and self.look_options is not None and (predicted or matched):
+            facts += self._option_facts(task, graphs, predicted, matched)
         for r in self.wm.looked_regions(task, graphs=graphs):
             self._regions[r.iri.value] = r
             facts.append(fact("looked", r.iri.value, mm(r.z_min), mm(r.z_max)))
@@ -220,18 +236,34 @@ class QueryMachine:
                 facts.append(fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max)))
         return facts
 
-    def _look_option_facts(
+    def _option_facts(
         self, task: NamedNode, graphs: list[NamedNode],
         predicted: list[tuple[NamedNode, NamedNode, tuple[float, float]]],
+        matched: dict[NamedNode, NamedNode],
     ) -> list[Fact]:
+        """What the information-gain planner weighs: the detections' quality (tomatoes, height)
+        and, from where the camera is, what each look at a prediction or at a matched detection
+        would cost (geometry, from the skill executors)."""
         assert self.look_options is not None
         path = self.wm.camera_path(task, graphs=graphs)
         camera = path[-1] if path else None
+        detections = [d for d in self.wm.detections(task, graphs=graphs) if d.iri in matched]
+        heights = self.wm.stem_coordinates(self.plant, [d.position for d in detections])
+        self._heights = {d.iri.value: z for d, (z, _) in zip(detections, heights, strict=True)}
         facts: list[Fact] = []
+        for d in detections:
+            facts += [fact("tomatoes", d.iri.value, d.tomatoes),
+                      fact("detection_z", d.iri.value, mm(self._heights[d.iri.value]))]
         for skill in self._skills.values():
             if CAPABILITIES.get(skill.capability) == "targeted_look":
                 more, named = look_option_facts(self.wm, self.plant, skill, self.look_options,
                                                 predicted, camera)
+                facts += more
+                self._options.update(named)
+                more, named = confirm_option_facts(
+                    self.wm, self.plant, skill, self.look_options,
+                    [(d.iri, matched[d.iri], self._heights[d.iri.value]) for d in detections],
+                    camera)
                 facts += more
                 self._options.update(named)
         return facts
@@ -331,19 +363,28 @@ class QueryMachine:
         return skill
 
     def _next_request(self, d: _Decision) -> SkillRequest:
-        """Configure the skill the rules chose to run next (``next/1`` or ``next/3``)."""
+        """Configure the skill the rules chose to run next (``next/1``, ``next/3`` or
+        ``confirm/4``), from the viewpoints ``views/1`` names if it names some."""
         scans = d.get("next", 1)
         if scans:
             return scan_request(self.wm, self.plant, self._skill(scans[0][0]),
                                 windows=self.planner == "infogain")
         looks = d.get("next", 3)
-        if not looks:
+        confirms = d.get("confirm", 4)
+        if confirms:
+            s, det, t, h = confirms[0]
+            request = confirm_request(self.wm, self.plant, self._skill(s), NamedNode(str(t)),
+                                      NamedNode(str(det)), self._heights[str(det)],
+                                      NamedNode(str(h)))
+        elif looks:
+            s, h, t = looks[0]
+            targets = {(str(hh), str(tt)): (int(lo), int(hi))
+                       for hh, tt, lo, hi in d.get("target", 4)}
+            lo, hi = targets[(str(h), str(t))]
+            request = look_request(self.wm, self.plant, self._skill(s), NamedNode(str(t)),
+                                   (lo / 1000.0, hi / 1000.0), NamedNode(str(h)))
+        else:
             raise RuleError("rules/decide.lp continues the task but chose no skill to run next")
-        s, h, t = looks[0]
-        targets = {(str(hh), str(tt)): (int(lo), int(hi)) for hh, tt, lo, hi in d.get("target", 4)}
-        lo, hi = targets[(str(h), str(t))]
-        request = look_request(self.wm, self.plant, self._skill(s), NamedNode(str(t)),
-                               (lo / 1000.0, hi / 1000.0), NamedNode(str(h)))
         views = d.get("views", 1)
         if not views:
             return request
@@ -352,13 +393,19 @@ class QueryMachine:
             raise RuleError(f"the rules chose the viewpoints {views[0][0]}, which no look offered")
         return dataclasses.replace(request, azimuths=option.azimuths)
 
-    def reobservations(self, task: NamedNode, record: ExecutionRecord) -> dict[int, NamedNode]:
-        """Which detections of ``record`` re-observe an earlier detection of ``task``
-        (``rules/reobservation.lp``), by their index in ``record.detections``."""
+    def reobservations(
+        self, task: NamedNode, record: ExecutionRecord, confirms: NamedNode | None = None
+    ) -> tuple[dict[int, NamedNode], dict[int, NamedNode]]:
+        """Which detections of ``record`` re-observe an earlier detection of ``task``, and which
+        supersede the weak one a confirming look was aimed at (``confirms``), by their index in
+        ``record.detections`` (``rules/reobservation.lp``)."""
         known = self.wm.detections(task)
         if not known or not record.detections:
-            return {}
+            return {}, {}
         facts = [fact("reobserve_radius", mm(self.reobserve_radius))]
+        if confirms is not None:
+            facts.append(fact("confirming", confirms.value))
+        facts += [fact("matched", d.value) for d in self._matched]
         facts += [fact("known", k.iri.value, *(mm(v) for v in k.position), k.tomatoes)
                   for k in known]
         facts += [fact("new", i, *(mm(v) for v in det.position), det.tomatoes)
@@ -368,7 +415,9 @@ class QueryMachine:
         if result.timed_out:
             raise _CutShort(f"rules/reobservation.lp ran past its time bound of "
                             f"{self.solve_timeout} s")
-        return {int(i): NamedNode(str(k)) for i, k in atoms(result.models[0], "reobserves", 2)}
+        model = result.models[0]
+        return ({int(i): NamedNode(str(k)) for i, k in atoms(model, "reobserves", 2)},
+                {int(i): NamedNode(str(k)) for i, k in atoms(model, "supersedes", 2)})
 
     def seen_empty(self, looked: tuple[float, float],
                    covered: list[tuple[float, float]] | None) -> list[tuple[float, float]]:
@@ -395,13 +444,14 @@ class QueryMachine:
         what = request.skill.label + (f" for {local_name(request.truss)}"
                                       if request.truss is not None else "")
         record = executor(request)
-        again = self.reobservations(task, record)
+        again, better = self.reobservations(task, record, request.confirms)
         record.detections = [
-            DetectionRecord(det.position, det.spread, det.tomatoes, reobserves=again[i])
-            if i in again else det for i, det in enumerate(record.detections)]
+            dataclasses.replace(det, reobserves=again.get(i), supersedes=better.get(i))
+            for i, det in enumerate(record.detections)]
         record.hypothesis, record.target, record.looked = (
             request.hypothesis, request.truss, request.looked)
-        if request.looked is not None and "nothing_seen" in record.events:
+        # a look at a known detection that saw nothing there had its view blocked: no evidence
+        if request.looked is not None and "nothing_seen" in record.events and not request.confirms:
             record.empty = self.seen_empty(request.looked, record.covered)
         self.wm.write_execution(task, record)
         new = len(record.detections) - len(again)

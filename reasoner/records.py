@@ -68,12 +68,15 @@ class ViewpointRecord:
 
 @dataclass(frozen=True)
 class DetectionRecord:
-    """A truss detection to be written: centroid in the robot frame, spread, tomato count."""
+    """A truss detection to be written: centroid in the robot frame, spread, tomato count, and
+    the earlier detection it re-observes (the same truss seen again) or supersedes (a weak one
+    that a confirming look saw better)."""
 
     position: Vec3
     spread: float
     tomatoes: int
     reobserves: NamedNode | None = None
+    supersedes: NamedNode | None = None
 
 
 @dataclass

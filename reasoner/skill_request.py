@@ -4,7 +4,7 @@ queries (the ROI of a region scan, the predicted range of a targeted look)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from pyoxigraph import NamedNode
 
@@ -61,6 +61,7 @@ class SkillRequest:
     shape: TrussShape = TrussShape()
     bands: tuple[tuple[float, float], ...] | None = None
     azimuths: tuple[float, ...] | None = None
+    confirms: NamedNode | None = None
 
 
 @dataclass(frozen=True)
@@ -145,3 +146,16 @@ def look_request(
     target = [t for t in wm.trusses(plant) if t.iri == truss]
     return SkillRequest(skill, plant, _stem_axis(wm, plant), z_low, z_high, centre, hypothesis,
                         truss, looked, truss_shape(target))
+
+
+def confirm_request(
+    wm: WorldModel, plant: str, skill: SkillDescription, truss: NamedNode, detection: NamedNode,
+    height: float, hypothesis: NamedNode | None = None,
+) -> SkillRequest:
+    """A targeted look at weak ``detection``, which ``hypothesis`` matches to model truss
+    ``truss``, ``height`` (plant frame) above the stem base: aimed at it, over a tomato's radius
+    above and below (the model's, else 3 cm)."""
+    shape = truss_shape([t for t in wm.trusses(plant) if t.iri == truss])
+    half = shape.tomato_radius[1] if shape.tomato_radius is not None else 0.03
+    request = look_request(wm, plant, skill, truss, (height - half, height + half), hypothesis)
+    return replace(request, confirms=detection)

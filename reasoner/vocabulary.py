@@ -37,7 +37,7 @@ HG = Namespace(
     Skill Capability RegionScan TargetedLook capability executorName parameter
     SkillExecution executes partOfTask forHypothesis forObject event Viewpoint hasViewpoint
     reached sequence LookedRegion lookedAt foundEmpty Camera TrussDetection tomatoCount
-    reobserves imageFile
+    reobserves supersedes imageFile
     Task concerns Hypothesis HypothesisFamily inFamily Association detection object Outlier
     Prediction Refutation refutes evidence Conclusion confirms anchoredAt
     Decision ruleFile derivedAtom query status

@@ -1,5 +1,6 @@
 % decide.lp - one decision of the query machine: hypotheses, whether to match again, the task,
-% and the skill plan (Algorithm 2, or the information-gain choice of test_selection.lp).
+% whether what is matched is localised well enough, and the skill plan (Algorithm 2, or the
+% information-gain choice of test_selection.lp).
 %
 %   clingo decide.lp FACTS.lp
 %
@@ -17,6 +18,7 @@
 
 #include "hypotheses.lp".
 #include "update.lp".
+#include "quality.lp".
 #include "task.lp".
 #include "skill_plan.lp".
 #include "test_selection.lp".

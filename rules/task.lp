@@ -13,6 +13,8 @@
 %   associate                 optional: the detections must be matched again first (update.lp).
 %   cut_short(R)              optional: the current family is incomplete, cut short by bound R
 %                             (hypotheses.lp).
+%   unconfirmed(H, T)         optional: H localises required truss T only by a weak detection
+%                             that no look checked yet (quality.lp): not done with T.
 %   skill_left                optional: a skill is planned (skill_plan.lp).
 %
 % Output
@@ -34,9 +36,11 @@
 #defined cut_short/1.
 #defined no_consistent/1.
 #defined current/1.
+#defined unconfirmed/2.
 
 covers(H, T) :- assoc(H, _, T).
 lacks(H) :- concluded(H), required(T), not covers(H, T).
+lacks(H) :- concluded(H), unconfirmed(H, _).
 stopped :- cut_short(_).
 done_with(H) :- concluded(H), not lacks(H), not associate, not stopped.
 done :- done_with(_).

@@ -3,7 +3,8 @@
 %
 % The paper's planner (skill_plan.lp) looks at every truss missing under any possible hypothesis,
 % lowest first. This one scores each candidate test - a targeted look at the range one hypothesis
-% predicts for a missing truss, from one set of viewpoints - by the expected reduction of
+% predicts for a missing truss, or at a weak detection that a hypothesis localises a truss by
+% (quality.lp), from one set of viewpoints - by the expected reduction of
 % uncertainty per unit of cost, and runs the best. Used when planner(infogain) is a fact; with
 % planner(paper) (or none) nothing here fires and skill_plan.lp chooses.
 %
@@ -16,7 +17,10 @@
 %    (K log2 K + (N-K) log2 (N-K)) / N bits: the gain is log2 N minus that. A test that every
 %    hypothesis predicts the same outcome for gains nothing here.
 %  - where each missing truss is: a required truss missing under H is one bit not known while H
-%    may be true; a test that would see it removes that bit with the probability of H, 1/N.
+%    may be true; a test that would see it removes that bit with the probability of H, 1/N. A
+%    truss matched only to a weak detection is not known either: a look that confirms it removes
+%    that bit under each hypothesis that matches it so (and, seeing it under all of them, tells
+%    the hypotheses nothing apart).
 % The gain is scaled by N and counted in centibits, so that it stays an integer:
 %     gain = N lg(N) - K lg(K) - (N-K) lg(N-K) + 100 M,   M = missing required trusses seen,
 % and a test C2 beats C when gain(C2) / cost(C2) > gain(C) / cost(C), compared as
@@ -36,12 +40,19 @@
 %                             tolerance, within the band its viewpoints cover), at Cost
 %                             centiseconds (camera travel from where the camera is, plus a time
 %                             per viewpoint).
+%   confirm_option(D, V, Cost)
+%                             geometry, from Python: a look aimed at detection D from viewpoint
+%                             set V costs Cost centiseconds.
+%   weak(D), checked(D)       from quality.lp.
 %
 % Output
-%   candidate((S, H, T, V))   a test that may be run.
+%   candidate((S, H, T, V))   a test that may be run: a look at missing T of H,
+%   candidate((S, confirm(D), V))  or a look that confirms weak detection D.
 %   gain(C, G), cost(C, K)    its score: G/K is the uncertainty it removes per unit of cost.
 %   chosen((S, H, T, V))      the test to run now: look with S at T of H from viewpoint set V.
-%   next(S, H, T), views(V)   the same, as the query machine reads it.
+%   next(S, H, T), views(V)   the same, as the query machine reads it;
+%   confirm(S, D, T, H)       or: look with S at weak detection D, which hypothesis H matches to
+%                             truss T (the first such pair by name).
 %   score(G, K)               the chosen test's gain and cost (kept in the decision record).
 %   skill_left                a test is chosen (with the planner infogain).
 %   in_table                  the gain is computed (skill_plan.lp then leaves the choice here).
@@ -53,12 +64,24 @@
 #defined predicted/4.
 #defined required/1.
 #defined look_option/6.
+#defined confirm_option/3.
+#defined weak/1.
+#defined checked/1.
+#defined skill/1.
+#defined capability/2.
+#defined assoc/3.
+#defined waiting/0.
 
 infogain :- planner(infogain).
 
 candidate((S, H, T, V)) :- infogain, plan(S, H, T), look_option(H, T, V, _, _, _).
 region((S, H, T, V), Lo, Hi) :- candidate((S, H, T, V)), look_option(H, T, V, Lo, Hi, _).
 cost((S, H, T, V), K) :- candidate((S, H, T, V)), look_option(H, T, V, _, _, K).
+
+candidate((S, confirm(D), V)) :-
+    infogain, skill(S), capability(S, targeted_look), weak(D), not checked(D), not waiting,
+    confirm_option(D, V, _).
+cost((S, confirm(D), V), K) :- candidate((S, confirm(D), V)), confirm_option(D, V, K).
 
 % under H2 the test sees a truss that no detection stands for yet
 sees(C, H2, T2) :-
@@ -68,10 +91,14 @@ sees(C, H2) :- sees(C, H2, _).
 
 open(N) :- infogain, N = #count{ H : possible(H) }.
 in_table :- open(N), lg(N, _).
-split(C, K) :- candidate(C), K = #count{ H : sees(C, H) }.
-locates(C, M) :- candidate(C), M = #count{ H, T : sees(C, H, T), required(T) }.
+split(C, K) :- candidate(C), C = (_, _, _, _), K = #count{ H : sees(C, H) }.
+locates(C, M) :- candidate(C), C = (_, _, _, _), M = #count{ H, T : sees(C, H, T), required(T) }.
 gain(C, N * LN - K * LK - (N - K) * LR + 100 * M) :-
     split(C, K), locates(C, M), open(N), lg(N, LN), lg(K, LK), lg(N - K, LR).
+% a confirmation sees the truss under every hypothesis that matches D: one location bit each
+gain((S, confirm(D), V), 100 * M) :-
+    candidate((S, confirm(D), V)), in_table,
+    M = #count{ H : assoc(H, D, T), possible(H), required(T) }.
 
 informative(C) :- gain(C, G), G > 0.
 better(C2, C) :-
@@ -84,6 +111,10 @@ chosen(C) :- informative(C), not better(_, C).
 
 next(S, H, T) :- chosen((S, H, T, _)), not plan(_).
 views(V) :- chosen((_, _, _, V)), not plan(_).
+confirm(S, D, T, H) :-
+    chosen((S, confirm(D), _)), assoc(H, D, T), possible(H),
+    #false : assoc(H2, D, T2), possible(H2), (T2, H2) < (T, H).
+views(V) :- chosen((_, confirm(_), V)).
 skill_left :- chosen(_).
 score(G, K) :- chosen(C), gain(C, G), cost(C, K).
 
@@ -106,4 +137,5 @@ lg(0,0; 1,0; 2,100; 3,158; 4,200; 5,232; 6,258; 7,281; 8,300; 9,317; 10,332; 11,
 #show chosen/1.
 #show next/3.
 #show views/1.
+#show confirm/4.
 #show score/2.

@@ -237,6 +237,8 @@ def execution_quads(
         ]
         if d.reobserves is not None:
             q.append(Quad(det, HG.reobserves, d.reobserves, g))
+        if d.supersedes is not None:
+            q.append(Quad(det, HG.supersedes, d.supersedes, g))
     return q
 
 

@@ -32,6 +32,26 @@ CASES = [
     pytest.param(RADIUS + "known(k1, 870, 0, 600, 20). new(d1, 870, 0, 590, 12).",
                  "", id="forty-percent-of-the-larger-is-not"),
     pytest.param(RADIUS + "new(d1, 870, 0, 590, 8).", "", id="nothing-known-nothing-seen-again"),
+    # only a detection that a hypothesis matches to a truss can be seen again
+    pytest.param(RADIUS + "known(k1, 870, 0, 360, 8). known(k2, 870, 0, 600, 8). matched(k2). "
+                 "new(d1, 872, 5, 362, 7).",
+                 "", id="near-a-detection-every-matching-leaves-out-is-one-of-its-own"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 360, 8). matched(k1). new(d1, 872, 5, 362, 7).",
+                 "reobserves(d1,k1)", id="near-a-matched-detection-is-seen-again"),
+    # a confirming look that sees a bigger cluster near the weak detection supersedes it
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). confirming(k1). new(d1, 870, 0, 690, 9).",
+                 "supersedes(d1,k1)", id="a-better-view-of-a-weak-detection-supersedes-it"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). confirming(k1). new(d1, 870, 0, 590, 6).",
+                 "supersedes(d1,k1)", id="superseding-wins-over-seeing-again"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). confirming(k1). new(d1, 870, 0, 721, 9).",
+                 "", id="beyond-twice-the-radius-it-is-another-truss"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). new(d1, 870, 0, 690, 9).",
+                 "", id="only-a-look-aimed-at-confirming-it-supersedes"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 6). confirming(k1). new(d1, 870, 0, 590, 5).",
+                 "reobserves(d1,k1)", id="a-smaller-cluster-does-not-supersede"),
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). confirming(k1). new(d1, 870, 0, 650, 9). "
+                 "new(d2, 870, 0, 610, 8).",
+                 "supersedes(d2,k1)", id="the-closest-better-cluster-supersedes"),
 ]
 
 

@@ -28,7 +28,7 @@ ONE = PLANT + (
     "assoc(h1, d1, t1). assoc(h1, d3, t3). missing(h1, t2). predicted(h1, t2, 500, 700). "
     "possible(h1). "
 )
-SHOWN = ("chosen", "next", "views", "skill_left", "score")
+SHOWN = ("chosen", "next", "views", "skill_left", "score", "confirm")
 
 CASES = [
     pytest.param(
@@ -81,6 +81,21 @@ CASES = [
         + "look_option(h1, t2, side(-50), 480, 720, 400).",
         "next(look,h1,t2) skill_left",
         id="the-paper-planner-ignores-the-options",
+    ),
+    pytest.param(
+        # confirming the weak detection of t1 tells as much as finding t2, for less travel
+        ONE + "weak(d1). look_option(h1, t2, side(-50), 480, 720, 400). "
+              "confirm_option(d1, side(-50), 300). confirm_option(d1, arc, 700).",
+        "chosen((look,confirm(d1),side(-50))) confirm(look,d1,t1,h1) views(side(-50)) "
+        "skill_left score(100,300)",
+        id="a-weak-detection-is-confirmed-like-any-other-test",
+    ),
+    pytest.param(
+        ONE + "weak(d1). checked(d1). look_option(h1, t2, side(-50), 480, 720, 400). "
+              "confirm_option(d1, side(-50), 300).",
+        "chosen((look,h1,t2,side(-50))) next(look,h1,t2) views(side(-50)) skill_left "
+        "score(100,400)",
+        id="a-checked-weak-detection-is-not-looked-at-again",
     ),
     pytest.param(
         ONE + "done. look_option(h1, t2, side(-50), 480, 720, 400).",

@@ -1,0 +1,48 @@
+% quality.lp - which matched detections are too weak to count as localised.
+%
+% A truss detection carries its quality: the tomatoes it was clustered from, against the tomatoes
+% the model says a truss carries. A cluster of fewer is a truss seen only in part (a leaf or a
+% neighbour hides the rest, or it lies at the edge of the images), and its centre is off towards
+% the part that was seen. With the information-gain planner, a required truss that a hypothesis
+% matches only to such a weak detection is not yet localised: the task is not done with it, and a
+% look that confirms it is a test like any other (test_selection.lp). Once a look was aimed at it
+% (whatever it saw) the detection counts as checked: a better cluster there supersedes it
+% (reobservation.lp), else it stands as the best there is. The paper's planner (planner(paper),
+% or none) takes every detection as it is, as Algorithm 1 does.
+%
+%   clingo quality.lp FACTS.lp        (decide.lp includes it)
+%
+% Input (lengths in millimetres, plant frame)
+%   planner(P)                the planner; weakness matters with planner(infogain) only.
+%   assoc(H, D, T), possible(H), required(T): as in hypotheses.lp and skill_plan.lp.
+%   tomatoes(D, N)            detection D was clustered from N tomatoes.
+%   tomato_min(T, M)          model truss T carries at least M tomatoes.
+%   detection_z(D, Z)         the height of D above the stem base.
+%   looked(R, Lo, Hi)         a targeted look was aimed at heights [Lo, Hi] (region R).
+%   reobserve_radius(Rad)     how near a look's aim must be to count as aimed at D.
+%
+% Output
+%   weak(D)                   a possible hypothesis matches D to a truss that carries more
+%                             tomatoes than D holds.
+%   checked(D)                a look was aimed within the radius of weak D.
+%   unconfirmed(H, T)         H localises required truss T only by a weak, unchecked detection.
+
+#defined planner/1.
+#defined assoc/3.
+#defined possible/1.
+#defined required/1.
+#defined tomatoes/2.
+#defined tomato_min/2.
+#defined detection_z/2.
+#defined looked/3.
+#defined reobserve_radius/1.
+
+weak(D) :-
+    planner(infogain), assoc(H, D, T), possible(H), tomatoes(D, N), tomato_min(T, M), N < M.
+checked(D) :-
+    weak(D), detection_z(D, Z), looked(_, Lo, Hi), reobserve_radius(R), Lo - R <= Z, Z <= Hi + R.
+unconfirmed(H, T) :- assoc(H, D, T), possible(H), required(T), weak(D), not checked(D).
+
+#show weak/1.
+#show checked/1.
+#show unconfirmed/2.

@@ -1,0 +1,46 @@
+"""quality.lp: which matched detections are too weak to count as localised."""
+
+from __future__ import annotations
+
+import pytest
+from rule_cases import answer, answers, run
+
+BASE = ("planner(infogain). reobserve_radius(60). required(t1). required(t2). "
+        "tomato_min(t1, 6). tomato_min(t2, 6). possible(h1). "
+        "assoc(h1, d1, t1). assoc(h1, d2, t2). detection_z(d1, 400). detection_z(d2, 650). ")
+SHOWN = ("weak", "checked", "unconfirmed")
+
+CASES = [
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 6).", "", id="as-many-as-a-truss-carries"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5).", "weak(d2) unconfirmed(h1,t2)",
+                 id="fewer-tomatoes-than-the-model-says-is-weak"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 600, 700).",
+                 "weak(d2) checked(d2)", id="a-look-aimed-at-it-checked-it"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 711, 800).",
+                 "weak(d2) unconfirmed(h1,t2)", id="a-look-beyond-the-radius-did-not"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 500, 590).",
+                 "weak(d2) checked(d2)", id="a-look-within-the-radius-below-did"),
+    pytest.param(BASE.replace("planner(infogain)", "planner(paper)")
+                 + "tomatoes(d1, 8). tomatoes(d2, 2).", "", id="the-paper-planner-takes-it-as-it-is"),
+    pytest.param(BASE.replace("possible(h1). ", "") + "tomatoes(d1, 8). tomatoes(d2, 2).", "",
+                 id="only-under-a-possible-hypothesis"),
+    pytest.param(BASE.replace("required(t2). ", "") + "tomatoes(d1, 8). tomatoes(d2, 2).",
+                 "weak(d2)", id="a-truss-not-required-needs-no-confirmation"),
+]
+
+
+@pytest.mark.parametrize(("facts", "expected"), CASES)
+def test_quality(facts: str, expected: str) -> None:
+    assert answers(run("quality", None, facts), *SHOWN) == {answer(expected)}
+
+
+def test_a_conclusion_with_an_unconfirmed_weak_detection_is_not_done() -> None:
+    plant = ("skill(look). capability(look, targeted_look). truss(t1, 1). truss(t2, 2). "
+             "executed(scan). skill(scan). capability(scan, region_scan). detected(d1). "
+             "detected(d2). current(f1). used(f1, d1). used(f1, d2). hypothesis(h1, f1). ")
+    facts = BASE.replace("possible(h1). ", "") + plant + "tomatoes(d1, 8). tomatoes(d2, 5). "
+    weak = answers(run("decide", None, facts + "confirm_option(d2, arc, 500)."),
+                   "done", "confirm", "continue")
+    assert weak == {answer("confirm(look,d2,t2,h1) continue")}
+    checked = answers(run("decide", None, facts + "looked(r1, 600, 700)."), "done", "continue")
+    assert checked == {answer("done")}
