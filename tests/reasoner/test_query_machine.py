@@ -8,6 +8,7 @@ import pyoxigraph as ox
 import pytest
 
 from reasoner.query_machine import QueryMachine, TaskOutcome
+from reasoner.report import task_report
 from reasoner.vocabulary import SKILLS_GRAPH
 from reasoner.world_model import WorldModel
 from tests.reasoner.fake_world import FakeTruss, FakeWorld
@@ -55,6 +56,26 @@ def test_lowest_truss_hidden_is_found_by_skill_b_at_the_predicted_height(any_wm:
     assert _concluded(wm, outcome) == {"truss1": 0.36, "truss2": 0.58, "truss3": 0.80}
     states = [h.state for h in wm.hypotheses(outcome.task)]
     assert states == ["superseded", "confirmed"]
+
+
+def test_a_truss_the_look_sees_again_is_a_reobservation_never_matched_nor_reported(
+    any_wm: WorldModel,
+) -> None:
+    # the look for hidden truss3 also sees truss2, which the scan detected: the same truss
+    world = FakeWorld([FakeTruss((0.87, 0, 0.36)), FakeTruss((0.87, 0, 0.58)),
+                       FakeTruss((0.87, 0, 0.80), hidden_from_front=True)])
+    wm, outcome = _run(any_wm, world)
+    assert outcome.status == "done"   # matched twice, two hypotheses would differ only in it
+    assert _concluded(wm, outcome) == {"truss1": 0.36, "truss2": 0.58, "truss3": 0.80}
+    task = outcome.task
+    rows = wm.select("select_reobservations", {"task": task}, named_graphs=wm.task_graphs(task))
+    (again,) = [(r["detection"], r["earlier"]) for r in rows]
+    positions = {d.iri: d.position for d in wm.detections(task, reobservations=True)}
+    assert positions[again[0]] == positions[again[1]] == (0.87, 0, 0.58)
+    for h in wm.hypotheses(task):   # every family: matched once, as the earlier detection
+        assert again[0] not in wm.associations(h.iri) and again[0] not in wm.outliers(h.iri)
+    reported = [d["id"] for d in task_report(wm, task)["detections"]]
+    assert again[0].value not in reported and again[1].value in reported and len(reported) == 3
 
 
 def test_unreachable_skill_b_ends_undetermined_not_in_an_exception(any_wm: WorldModel) -> None:
