@@ -29,7 +29,7 @@ from reasoner.association import (
 )
 from reasoner.errors import InputError, RuleError, SkillError
 from reasoner.planning import PLANNERS, LookOptions, confirm_option_facts, look_option_facts
-from reasoner.records import DetectionRecord, ExecutionRecord, LookedRegion, SkillDescription
+from reasoner.records import ExecutionRecord, LookedRegion, SkillDescription
 from reasoner.resources import rule_file
 from reasoner.rule_engine import AnswerSet, Fact, Value, atoms, constant, fact, solve
 from reasoner.skill_request import (
