@@ -163,9 +163,14 @@ def test_a_page_without_saved_frames_says_so(tmp_path: Path) -> None:
 
 
 def _browser(page: Path, tmp_path: Path) -> tuple[list[str], Path]:
-    """Load ``page`` in headless Chromium: the load state of every image, and a screenshot."""
+    """Load ``page`` in headless Chromium: the load state of every image, and a screenshot.
+
+    A control image that cannot load (a PNG data URI of 3 bytes) is appended to the page, so
+    the check shows it can fail: its state is the last one.
+    """
     probe = tmp_path / f"probe-{page.name}"
-    probe.write_text(page.read_text().replace("</body>", """<script>
+    probe.write_text(page.read_text().replace("</body>", """<img src="data:image/png;base64,AAAA">
+<script>
 addEventListener("load", () => { for (const i of document.images)
   i.setAttribute("data-state", i.complete && i.naturalWidth > 0 ? "loaded" : "broken"); });
 </script></body>"""))
@@ -182,16 +187,11 @@ addEventListener("load", () => { for (const i of document.images)
 def test_the_page_loads_in_a_browser_with_every_image(episode: dict[str, Any],
                                                       tmp_path: Path) -> None:
     states, shot = _browser(episode["page"], tmp_path)
-    assert states == ["loaded"] * (episode["report"]["viewpoints"] + 1)
+    # every frame and the world-model picture loaded; the control image did not
+    assert states == ["loaded"] * (episode["report"]["viewpoints"] + 1) + ["broken"]
     screenshot = np.asarray(Image.open(shot).convert("RGB"))
     assert screenshot.shape == (2400, 1280, 3)
     assert screenshot.std() > 20  # not a blank page: frames and the picture are drawn
-    # the check can fail: the same page with one image broken
-    broken = tmp_path / "broken.html"
-    broken.write_text(episode["page"].read_text().replace("data:image/png;base64,",
-                                                          "data:image/png;base64,AAAA", 1))
-    states, _ = _browser(broken, tmp_path)
-    assert states.count("broken") == 1
 
 
 @needs_dot
