@@ -165,14 +165,24 @@ def test_a_page_without_saved_frames_says_so(tmp_path: Path) -> None:
 def _browser(page: Path, tmp_path: Path) -> tuple[list[str], Path]:
     """Load ``page`` in headless Chromium: the load state of every image, and a screenshot.
 
-    A control image that cannot load (a PNG data URI of 3 bytes) is appended to the page, so
-    the check shows it can fail: its state is the last one.
+    An image counts as loaded when the browser decoded it down to its last row (drawn on a
+    canvas, that row has pixels): a truncated PNG has a size but no last row. A control image
+    that cannot load (a PNG data URI of 3 bytes) is appended, so the check shows it can fail:
+    its state is the last one.
     """
     probe = tmp_path / f"probe-{page.name}"
     probe.write_text(page.read_text().replace("</body>", """<img src="data:image/png;base64,AAAA">
 <script>
-addEventListener("load", () => { for (const i of document.images)
-  i.setAttribute("data-state", i.complete && i.naturalWidth > 0 ? "loaded" : "broken"); });
+addEventListener("load", () => { for (const i of document.images) {
+  let state = i.complete && i.naturalWidth > 0 ? "loaded" : "broken";
+  if (state === "loaded") {
+    const c = document.createElement("canvas");
+    c.width = i.naturalWidth; c.height = i.naturalHeight;
+    const g = c.getContext("2d"); g.drawImage(i, 0, 0);
+    const row = g.getImageData(0, c.height - 1, c.width, 1).data;
+    if (!row.some((v, k) => k % 4 === 3 && v > 0)) state = "truncated";
+  }
+  i.setAttribute("data-state", state); } });
 </script></body>"""))
     shot = tmp_path / f"{page.stem}.png"
     dom = subprocess.run([str(CHROMIUM), "--headless", "--no-sandbox", "--disable-gpu",
