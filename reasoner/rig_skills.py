@@ -105,7 +105,8 @@ class RigSkills:
 
     Args:
         rig: the arm and camera, real or simulated.
-        keep_images: keep every captured image (for ``--save-images``).
+        keep_images: keep every captured image in the skill results (for ``--save-images``
+            and ``--html``).
         split_merged: split a cluster of clearly more tomatoes than a truss carries (the
             request's ``shape.tomato_tolerance`` beyond the most); off, the perception is the
             design-time one.
@@ -119,7 +120,6 @@ class RigSkills:
     Attributes:
         timed: the rig, timed.
         results: every skill result, in order.
-        images: every kept image, named by execution, skill and viewpoint.
         seconds: wall time spent in the skills (rig and perception).
     """
 
@@ -129,7 +129,6 @@ class RigSkills:
         self.split_merged = split_merged
         self.timed = TimedRig(rig)
         self.keep_images = keep_images
-        self.images: list[tuple[str, RGBDImage]] = []
         self.results: list[SkillResult] = []
         self.seconds = 0.0
 
@@ -139,8 +138,6 @@ class RigSkills:
         result = skill.execute(self.timed)
         self.seconds += time.perf_counter() - start
         self.results.append(result)
-        n = len(self.results)
-        self.images += [(f"{n:02d}_{result.skill}_{i:02d}", im) for i, im in enumerate(result.images)]
         record = execution_record(request.skill.iri, result)
         record.parameters = {"z_low": f"{request.z_low:.3f}", "z_high": f"{request.z_high:.3f}",
                              "stem_axis": f"{request.stem_axis[0]:.3f} {request.stem_axis[1]:.3f}"}
