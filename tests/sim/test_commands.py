@@ -55,7 +55,7 @@ def test_run_prints_the_report_and_its_progress_for_the_default_situation(
 
 
 def _sim(capsys: pytest.CaptureFixture[str], *args: str) -> dict[str, Any]:
-    assert main(["sim", "--scenario", "sim/scenarios/situation_2_1.toml", "--json",
+    assert main(["sim", "--scenario", str(SCENARIO_DIR / "situation_2_1.toml"), "--json",
                  "--width", WIDTH, *args]) == 0
     out: dict[str, Any] = json.loads(capsys.readouterr().out)
     return out
