@@ -11,7 +11,7 @@ depends on it.
 - the radial range rejects the truss of a neighbouring plant (3.1 and 3.3, episode 0);
 - negative evidence refutes a hypothesis (``tests/data/refutation.toml``);
 - a truss seen again is written as a re-observation, never matched a second time, and left out
-  of the report (3.3, episode 0).
+  of the report (4, episode 7).
 """
 
 from __future__ import annotations
@@ -72,12 +72,11 @@ def neutralised(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Callable[[st
 
     def neutralise(file: str, head: str) -> None:
         path = folder / file
-        count = 0
         while todo := [m for m in mutants_of(path) if m.mutation == "neutralise"
                        and m.rule.startswith(f"{head}(") and OFF not in m.rule]:
             path.write_text(todo[0].text, encoding="utf-8")
-            count += 1
-        assert count, f"no rule of {file} derives {head}"
+        assert any(m.rule.startswith(f"{head}(") for m in mutants_of(path)), (
+            f"no rule of {file} derives {head}")
 
     return neutralise
 
@@ -184,7 +183,9 @@ def test_without_refutation_the_same_episode_ends_undetermined(
 
 # --- re-observation --------------------------------------------------------------------------
 
-RESEEN = SCENARIO_DIR / "situation_3_3.toml"   # episode 0: Skill B sees the neighbour's truss again
+# episode 7 of situation 4: the look for truss3 under one of two hypotheses sees the truss the scan
+# detected there again
+RESEEN, RESEEN_EPISODE = SCENARIO_DIR / "situation_4.toml", 7
 
 
 def _reobservations(store: Path, task: NamedNode) -> tuple[dict[str, str], dict[str, Any]]:
@@ -206,8 +207,8 @@ def _reobservations(store: Path, task: NamedNode) -> tuple[dict[str, str], dict[
 def test_a_truss_seen_again_is_stored_as_a_reobservation_and_neither_matched_nor_reported(
     run: Run,
 ) -> None:
-    report, store = run(RESEEN, 0)
-    truth = _truth(RESEEN, 0)
+    report, store = run(RESEEN, RESEEN_EPISODE)
+    truth = _truth(RESEEN, RESEEN_EPISODE)
     assert _wrong_conclusion(report, truth) == [], format_report(report)
     again, stored = _reobservations(store, NamedNode(report["task"]))
     assert again, "the episode has a re-observation: the test needs one"
@@ -222,3 +223,11 @@ def test_a_truss_seen_again_is_stored_as_a_reobservation_and_neither_matched_nor
     # each real truss counts once among the reported detections
     for t in truth.trusses:
         assert sum(_near(d["position"], t.center) for d in report["detections"]) <= 1, t
+
+
+def test_without_reobservation_the_same_episode_matches_the_truss_twice_and_concludes_wrongly(
+    neutralised: Callable[[str, str], None],
+) -> None:
+    neutralised("reobservation.lp", "reobserves")
+    report = run_episode(RESEEN, RESEEN_EPISODE, width=WIDTH)
+    assert _wrong_conclusion(report, _truth(RESEEN, RESEEN_EPISODE)) != [], format_report(report)
