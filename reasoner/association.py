@@ -16,9 +16,10 @@ from dataclasses import dataclass, field
 from pyoxigraph import NamedNode
 
 from reasoner.errors import InputError
+from reasoner.planning import view_set_term
 from reasoner.records import HypothesisRecord
 from reasoner.resources import rule_file
-from reasoner.rule_engine import Fact, atoms, fact, solve
+from reasoner.rule_engine import AnswerSet, Fact, atoms, fact, solve, value
 from reasoner.skill_request import TOMATO_TOLERANCE
 from reasoner.world_model import WorldModel
 
@@ -140,10 +141,12 @@ class Associator:
         return facts, [d.iri for d in detections]
 
     def evidence_facts(self, task: NamedNode) -> tuple[list[Fact], list[NamedNode]]:
-        """empty/3 for every region a targeted look saw empty, and the regions."""
+        """empty/3 for every region a targeted look saw empty (with view_set/2 for a look that
+        used some of its viewpoints: evidence.lp weighs a one-sided look), and the regions."""
         regions = [r for r in self.wm.looked_regions(task) if r.empty]
-        return ([fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max)) for r in regions],
-                [r.iri for r in regions])
+        facts = [fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max)) for r in regions]
+        facts += [fact("view_set", r.iri.value, view_set_term(r.views)) for r in regions if r.views]
+        return facts, [r.iri for r in regions]
 
     def associate(
         self,

@@ -74,7 +74,7 @@ def look_option_facts(
                 plant, [(*request.stem_axis, option.found[0]), (*request.stem_axis, option.found[1])])
             path = ([] if camera is None else [camera]) + list(option.positions)
             seconds = cost_seconds(travel(path), len(option.positions))
-            facts.append(fact("look_option", hypothesis.value, truss.value, _term(option.name),
+            facts.append(fact("look_option", hypothesis.value, truss.value, view_set_term(option.name),
                               round(lo * 1000), round(hi * 1000), max(1, round(seconds * 100))))
     return facts, named
 
@@ -95,12 +95,17 @@ def confirm_option_facts(
             named[option.name] = option
             path = ([] if camera is None else [camera]) + list(option.positions)
             seconds = cost_seconds(travel(path), len(option.positions))
-            facts.append(fact("confirm_option", detection.value, _term(option.name),
+            facts.append(fact("confirm_option", detection.value, view_set_term(option.name),
                               max(1, round(seconds * 100))))
     return facts, named
 
 
-def _term(name: str) -> Fact:
-    # "arc" -> arc, "side(-50)" -> side(-50): how the rules name a viewpoint set
+def view_set_term(name: str) -> Fact:
+    """How the rules name a viewpoint set: ``"arc"`` -> ``arc``, ``"side(-50)"`` -> ``side(-50)``.
+
+    Example:
+        >>> str(view_set_term("side(-50)")), str(view_set_term("arc"))
+        ('side(-50)', 'arc')
+    """
     head, _, rest = name.partition("(")
     return fact(head, *(int(a) for a in rest.rstrip(")").split(",") if a))

@@ -28,7 +28,13 @@ from reasoner.association import (
     mm,
 )
 from reasoner.errors import InputError, RuleError, SkillError
-from reasoner.planning import PLANNERS, LookOptions, confirm_option_facts, look_option_facts
+from reasoner.planning import (
+    PLANNERS,
+    LookOptions,
+    confirm_option_facts,
+    look_option_facts,
+    view_set_term,
+)
 from reasoner.records import ExecutionRecord, LookedRegion, SkillDescription
 from reasoner.resources import rule_file
 from reasoner.rule_engine import AnswerSet, Fact, Value, atoms, constant, fact, solve
@@ -232,6 +238,12 @@ class QueryMachine:
         for r in self.wm.looked_regions(task, graphs=graphs):
             self._regions[r.iri.value] = r
             facts.append(fact("looked", r.iri.value, mm(r.z_min), mm(r.z_max)))
+            if r.views:
+                facts.append(fact("view_set", r.iri.value, view_set_term(r.views)))
+            if self.planner == "infogain":
+                facts.append(fact("region_of", r.iri.value, r.execution.value))
+                if r.confirms is not None:
+                    facts.append(fact("confirm_look", r.execution.value))
             if r.empty:
                 facts.append(fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max)))
         return facts
@@ -253,7 +265,8 @@ class QueryMachine:
         facts: list[Fact] = []
         for d in detections:
             facts += [fact("tomatoes", d.iri.value, d.tomatoes),
-                      fact("detection_z", d.iri.value, mm(self._heights[d.iri.value]))]
+                      fact("detection_z", d.iri.value, mm(self._heights[d.iri.value])),
+                      fact("found_in", d.iri.value, d.execution.value)]
         for skill in self._skills.values():
             if CAPABILITIES.get(skill.capability) == "targeted_look":
                 more, named = look_option_facts(self.wm, self.plant, skill, self.look_options,
@@ -391,7 +404,7 @@ class QueryMachine:
         option = self._options.get(str(views[0][0]))
         if option is None:
             raise RuleError(f"the rules chose the viewpoints {views[0][0]}, which no look offered")
-        return dataclasses.replace(request, azimuths=option.azimuths)
+        return dataclasses.replace(request, azimuths=option.azimuths, views=option.name)
 
     def reobservations(
         self, task: NamedNode, record: ExecutionRecord, confirms: NamedNode | None = None
@@ -448,8 +461,8 @@ class QueryMachine:
         record.detections = [
             dataclasses.replace(det, reobserves=again.get(i), supersedes=better.get(i))
             for i, det in enumerate(record.detections)]
-        record.hypothesis, record.target, record.looked = (
-            request.hypothesis, request.truss, request.looked)
+        record.hypothesis, record.target, record.looked, record.views, record.confirms = (
+            request.hypothesis, request.truss, request.looked, request.views, request.confirms)
         # a look at a known detection that saw nothing there had its view blocked: no evidence
         if request.looked is not None and "nothing_seen" in record.events and not request.confirms:
             record.empty = self.seen_empty(request.looked, record.covered)

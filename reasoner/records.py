@@ -88,6 +88,9 @@ class ExecutionRecord:
             executor reports them; None if it cannot say (then nothing counts as seen empty).
         looked: the height range (plant frame, m above the stem base) a targeted look was aimed
             at, seen or not.
+        views: the viewpoint set a targeted look used, as the rules name it (``side(-50)``);
+            None for all of the skill's viewpoints.
+        confirms: the weak detection a targeted look was aimed at, to see its truss better.
         empty: the parts of ``looked`` the camera covered and saw no truss in (plant frame):
             the negative evidence of this execution, nothing beyond what it saw.
     """
@@ -101,6 +104,8 @@ class ExecutionRecord:
     target: NamedNode | None = None
     looked: tuple[float, float] | None = None
     empty: list[tuple[float, float]] = field(default_factory=list)
+    views: str | None = None
+    confirms: NamedNode | None = None
     parameters: dict[str, str] = field(default_factory=dict)
 
 
@@ -145,13 +150,17 @@ class ExecutionInfo:
 
 @dataclass(frozen=True)
 class LookedRegion:
-    """A region a targeted look covered; ``empty`` marks negative evidence."""
+    """A region a targeted look covered; ``empty`` marks what it saw nothing in; ``views`` names
+    the look's viewpoint set (``side(D)`` for one viewpoint, "" or ``arc`` for all around);
+    ``confirms`` the weak detection the look was aimed at, if it was a confirmation."""
 
     iri: NamedNode
     execution: NamedNode
     z_min: float
     z_max: float
     empty: bool
+    views: str = ""
+    confirms: NamedNode | None = None
 
 
 @dataclass(frozen=True)

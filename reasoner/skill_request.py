@@ -46,7 +46,11 @@ class SkillRequest:
     in the plant frame (``looked``, the range a targeted look is aimed at). ``shape`` is what
     the plant model says of the trusses looked for (the whole plant for a scan, the target truss
     for a look); a value the model does not state is None, and the executor falls back to its
-    skill's own default.
+    skill's own default. ``bands`` (robot-frame heights) narrows a scan to the windows where the
+    model's trusses can be; ``azimuths`` (radians about the stem, 0 towards the robot) narrows a
+    look to some of its viewpoints, as the information-gain planner chose, and ``views`` names
+    them as the rules do (``side(-50)``); ``confirms`` is the weak detection a look is aimed at,
+    to see its truss better (``rules/quality.lp``).
     """
 
     skill: SkillDescription
@@ -61,6 +65,7 @@ class SkillRequest:
     shape: TrussShape = TrussShape()
     bands: tuple[tuple[float, float], ...] | None = None
     azimuths: tuple[float, ...] | None = None
+    views: str | None = None
     confirms: NamedNode | None = None
 
 

@@ -37,7 +37,7 @@ HG = Namespace(
     Skill Capability RegionScan TargetedLook capability executorName parameter
     SkillExecution executes partOfTask forHypothesis forObject event Viewpoint hasViewpoint
     reached sequence LookedRegion lookedAt foundEmpty Camera TrussDetection tomatoCount
-    reobserves supersedes imageFile
+    reobserves supersedes imageFile viewpointSet confirms
     Task concerns Hypothesis HypothesisFamily inFamily Association detection object Outlier
     Prediction Refutation refutes evidence Conclusion confirms anchoredAt
     Decision ruleFile derivedAtom query status

@@ -104,10 +104,10 @@ outlier(D) :- detection(D, _, _), not matched(D).
 
 hypothesis(matching, matching).
 assoc(matching, D, T) :- assign(D, T).
-% Only a truss whose window meets an empty region can have its predicted range inside it.
-ranged(matching, T) :- window(T, Lo, Hi), empty(_, ELo, EHi), Lo <= EHi, ELo <= Hi.
+% Only a truss whose window meets an evident empty region can have its predicted range inside it.
+ranged(matching, T) :- window(T, Lo, Hi), evident(_, ELo, EHi), Lo <= EHi, ELo <= Hi.
 
-:- missing(matching, T), window(T, _, _), inside((matching, T), E), empty(E, _, _).
+:- missing(matching, T), window(T, _, _), inside((matching, T), E), evident(E, _, _).
 
 #minimize { 1, D : outlier(D) }.
 

@@ -19,13 +19,19 @@
 %   predicted(H, T, Lo, Hi)   under H, missing T lies at heights [Lo, Hi] (prediction.lp).
 %   looked(E, Lo, Hi)         a targeted look E covered heights [Lo, Hi], whatever it found.
 %   empty(E, Lo, Hi)          a targeted look E saw no truss at heights [Lo, Hi].
+%   view_set(E, V)            optional: the viewpoints of E's look (evidence.lp): a look from
+%                             one side (side(D)) refutes and covers only together with a look
+%                             from another side.
 %
 % Output
 %   refuted(H, E, T)          H is refuted because it leaves T missing and predicts T inside
-%                             the empty region E (evidence.lp: inside/2).
+%                             the region E seen empty (evidence.lp: inside/2, evident/3; for
+%                             two one-sided looks, E is the second of them by azimuth).
 %   possible(H)               H is not refuted.
 %   looked_at(H, T)           a look covered the whole range H predicts for missing T (looking
-%                             there again would tell nothing new).
+%                             there again would tell nothing new): a look all around, or
+%                             one-sided looks from two sides.
+%   looked_from(H, T, V)      a look from viewpoint set V covered it (not to be repeated).
 %   concluded(H)              H is the only possible hypothesis of a complete family.
 %   no_consistent(F)          no hypothesis of family F is possible.
 %   cut_short(R)              the current family is incomplete, cut short by bound R: nothing
@@ -38,9 +44,14 @@
 #defined truss/2.
 #defined incomplete/2.
 
-refuted(H, E, T) :- missing(H, T), inside((H, T), E), empty(E, _, _).
+refuted(H, E, T) :- missing(H, T), inside((H, T), E), evident(E, _, _), not paired(E).
+refuted(H, E2, T) :- missing(H, T), inside((H, T), both(E1, E2)), evident(both(E1, E2), _, _).
+paired(both(E1, E2)) :- evident(both(E1, E2), _, _).
 refuted(H) :- refuted(H, _, _).
-looked_at(H, T) :- missing(H, T), inside((H, T), E), looked(E, _, _).
+looked_at(H, T) :- missing(H, T), inside((H, T), E), looked(E, _, _), not one_sided(E).
+looked_at(H, T) :-
+    looked_from(H, T, side(A)), looked_from(H, T, side(B)), A < B.
+looked_from(H, T, V) :- missing(H, T), inside((H, T), E), looked(E, _, _), view_set(E, V).
 possible(H) :- hypothesis(H, _), not refuted(H).
 
 family(F) :- hypothesis(_, F).
@@ -53,6 +64,7 @@ cut_short(R) :- current(F), incomplete(F, R).
 #show refuted/3.
 #show possible/1.
 #show looked_at/2.
+#show looked_from/3.
 #show concluded/1.
 #show no_consistent/1.
 #show cut_short/1.

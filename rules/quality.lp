@@ -6,7 +6,7 @@
 % the part that was seen. With the information-gain planner, a required truss that a hypothesis
 % matches only to such a weak detection is not yet localised: the task is not done with it, and a
 % look that confirms it is a test like any other (test_selection.lp). Once a look was aimed at it
-% (whatever it saw) the detection counts as checked: a better cluster there supersedes it
+% again (whatever it saw) the detection counts as checked: a better cluster there supersedes it
 % (reobservation.lp), else it stands as the best there is. The paper's planner (planner(paper),
 % or none) takes every detection as it is, as Algorithm 1 does.
 %
@@ -19,12 +19,18 @@
 %   tomato_min(T, M)          model truss T carries at least M tomatoes.
 %   detection_z(D, Z)         the height of D above the stem base.
 %   looked(R, Lo, Hi)         a targeted look was aimed at heights [Lo, Hi] (region R).
+%   region_of(R, E)           region R is of the look of skill execution E.
+%   found_in(D, E)            detection D was made by skill execution E.
+%   confirm_look(E)           execution E was a look aimed at confirming a weak detection.
 %   reobserve_radius(Rad)     how near a look's aim must be to count as aimed at D.
 %
 % Output
 %   weak(D)                   a possible hypothesis matches D to a truss that carries more
 %                             tomatoes than D holds.
-%   checked(D)                a look was aimed within the radius of weak D.
+%   checked(D)                weak D was looked at again: a later look was aimed within the radius
+%                             of it, or D itself came from a look that confirmed another (the
+%                             look that found D does not count: from the other side, or closer,
+%                             the truss may show whole).
 %   unconfirmed(H, T)         H localises required truss T only by a weak, unchecked detection.
 
 #defined planner/1.
@@ -36,11 +42,16 @@
 #defined detection_z/2.
 #defined looked/3.
 #defined reobserve_radius/1.
+#defined region_of/2.
+#defined found_in/2.
+#defined confirm_look/1.
 
 weak(D) :-
     planner(infogain), assoc(H, D, T), possible(H), tomatoes(D, N), tomato_min(T, M), N < M.
 checked(D) :-
-    weak(D), detection_z(D, Z), looked(_, Lo, Hi), reobserve_radius(R), Lo - R <= Z, Z <= Hi + R.
+    weak(D), detection_z(D, Z), looked(G, Lo, Hi), reobserve_radius(R), Lo - R <= Z, Z <= Hi + R,
+    region_of(G, E), not found_in(D, E).
+checked(D) :- weak(D), found_in(D, E), confirm_look(E).
 unconfirmed(H, T) :- assoc(H, D, T), possible(H), required(T), weak(D), not checked(D).
 
 #show weak/1.

@@ -44,6 +44,8 @@
 %                             geometry, from Python: a look aimed at detection D from viewpoint
 %                             set V costs Cost centiseconds.
 %   weak(D), checked(D)       from quality.lp.
+%   looked_from(H, T, V)      from hypotheses.lp: a look from V already covered T of H (a look
+%                             from one side that saw nothing leaves the other side to try).
 %
 % Output
 %   candidate((S, H, T, V))   a test that may be run: a look at missing T of H,
@@ -64,6 +66,7 @@
 #defined predicted/4.
 #defined required/1.
 #defined look_option/6.
+#defined looked_from/3.
 #defined confirm_option/3.
 #defined weak/1.
 #defined checked/1.
@@ -74,7 +77,8 @@
 
 infogain :- planner(infogain).
 
-candidate((S, H, T, V)) :- infogain, plan(S, H, T), look_option(H, T, V, _, _, _).
+candidate((S, H, T, V)) :-
+    infogain, plan(S, H, T), look_option(H, T, V, _, _, _), not looked_from(H, T, V).
 region((S, H, T, V), Lo, Hi) :- candidate((S, H, T, V)), look_option(H, T, V, Lo, Hi, _).
 cost((S, H, T, V), K) :- candidate((S, H, T, V)), look_option(H, T, V, _, _, K).
 

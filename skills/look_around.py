@@ -35,6 +35,9 @@ class LookAroundConfig:
         fov: (horizontal, vertical) field of view (rad) of the camera: the rig's own.
         near_side: the reported ``covered_z`` is the band seen this much (m) in front of the
             target, which is narrower than at the target: conservative negative evidence.
+        fragment_share: of the clusters in the predicted region, one with fewer than this share
+            of the largest one's tomatoes is a fragment of it (tomatoes the clustering split off,
+            seen from the side behind the others) and is not reported.
     """
 
     stem_axis: tuple[float, float]
@@ -48,6 +51,7 @@ class LookAroundConfig:
     tolerance: float = 0.05
     radius: float = 0.2
     near_side: float = 0.10
+    fragment_share: float = 0.5
 
 
 class LookAroundSkill(Skill[LookAroundConfig]):
@@ -89,8 +93,10 @@ class LookAroundSkill(Skill[LookAroundConfig]):
     def reported(self, detections: tuple[TrussDetection, ...]) -> tuple[TrussDetection, ...]:
         """Only the detections in the predicted region: a targeted look reports the truss it
         looked for, since trusses at the edge of its views are seen partly, from the side, and
-        their centroids are biased."""
-        return tuple(d for d in detections if self.in_region(d))
+        their centroids are biased; and of those, not the fragments of a bigger one."""
+        inside = [d for d in detections if self.in_region(d)]
+        most = max((d.n_tomatoes for d in inside), default=0)
+        return tuple(d for d in inside if d.n_tomatoes >= self.config.fragment_share * most)
 
     def in_region(self, detection: TrussDetection) -> bool:
         """True if ``detection`` lies near the stem within the predicted height range."""

@@ -198,6 +198,10 @@ def execution_quads(
         q.append(Quad(execution, HG.forHypothesis, record.hypothesis, g))
     if record.target is not None:
         q.append(Quad(execution, HG.forObject, record.target, g))
+    if record.views is not None:
+        q.append(Quad(execution, HG.viewpointSet, Literal(record.views), g))
+    if record.confirms is not None:
+        q.append(Quad(execution, HG.confirms, record.confirms, g))
     for i, v in enumerate(record.viewpoints):
         vp = NamedNode(f"{execution.value}/viewpoint/{i}")
         q += [
@@ -404,5 +408,7 @@ class Measurements(PriorGraphs):
         """The regions targeted looks of ``task`` covered (plant frame heights)."""
         rows = self._task_select("select_looked_regions", task, graphs)
         return [LookedRegion(node(r, "region"), node(r, "execution"), real(r, "zMin"),
-                             real(r, "zMax"), flag(r, "empty"))
+                             real(r, "zMax"), flag(r, "empty"),
+                             text(r, "views") if "views" in r else "",
+                             optional_node(r, "confirms"))
                 for r in rows]

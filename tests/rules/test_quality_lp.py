@@ -7,19 +7,28 @@ from rule_cases import answer, answers, run
 
 BASE = ("planner(infogain). reobserve_radius(60). required(t1). required(t2). "
         "tomato_min(t1, 6). tomato_min(t2, 6). possible(h1). "
-        "assoc(h1, d1, t1). assoc(h1, d2, t2). detection_z(d1, 400). detection_z(d2, 650). ")
+        "assoc(h1, d1, t1). assoc(h1, d2, t2). detection_z(d1, 400). detection_z(d2, 650). "
+        "found_in(d1, scan1). found_in(d2, look1). ")
 SHOWN = ("weak", "checked", "unconfirmed")
 
 CASES = [
     pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 6).", "", id="as-many-as-a-truss-carries"),
     pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5).", "weak(d2) unconfirmed(h1,t2)",
                  id="fewer-tomatoes-than-the-model-says-is-weak"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 600, 700).",
-                 "weak(d2) checked(d2)", id="a-look-aimed-at-it-checked-it"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 711, 800).",
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 600, 700). "
+                 "region_of(r1, look2).",
+                 "weak(d2) checked(d2)", id="a-later-look-aimed-at-it-checked-it"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 600, 700). "
+                 "region_of(r1, look1).",
+                 "weak(d2) unconfirmed(h1,t2)", id="the-look-that-found-it-does-not-check-it"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 711, 800). "
+                 "region_of(r1, look2).",
                  "weak(d2) unconfirmed(h1,t2)", id="a-look-beyond-the-radius-did-not"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 500, 590).",
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 500, 590). "
+                 "region_of(r1, look2).",
                  "weak(d2) checked(d2)", id="a-look-within-the-radius-below-did"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). confirm_look(look1).",
+                 "weak(d2) checked(d2)", id="what-a-confirming-look-found-stands-as-it-is"),
     pytest.param(BASE.replace("planner(infogain)", "planner(paper)")
                  + "tomatoes(d1, 8). tomatoes(d2, 2).", "", id="the-paper-planner-takes-it-as-it-is"),
     pytest.param(BASE.replace("possible(h1). ", "") + "tomatoes(d1, 8). tomatoes(d2, 2).", "",
@@ -42,5 +51,6 @@ def test_a_conclusion_with_an_unconfirmed_weak_detection_is_not_done() -> None:
     weak = answers(run("decide", None, facts + "confirm_option(d2, arc, 500)."),
                    "done", "confirm", "continue")
     assert weak == {answer("confirm(look,d2,t2,h1) continue")}
-    checked = answers(run("decide", None, facts + "looked(r1, 600, 700)."), "done", "continue")
+    checked = answers(run("decide", None, facts + "looked(r1, 600, 700). region_of(r1, look2)."),
+                      "done", "continue")
     assert checked == {answer("done")}

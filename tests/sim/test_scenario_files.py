@@ -13,6 +13,9 @@ from sim.scenario import check_against_model, find_scenario, load_scenario, ship
 
 PAPER_TESTS = {"1": 60, "2.1": 20, "2.2": 20, "2.3": 20, "3.1": 20, "3.2": 20, "3.3": 20,
                "4": 20}
+BEYOND_THE_PAPER = {"5.1": ("three_truss", 20), "5.2": ("three_truss", 20),
+                    "5.3": ("four_truss", 20)}
+"""Harder situations of our own, where the choice of test matters."""
 
 
 def scenario(name: str):
@@ -21,9 +24,11 @@ def scenario(name: str):
 
 def test_every_situation_of_the_paper_ships_with_its_number_of_tests():
     loaded = {load_scenario(p).name: load_scenario(p) for p in shipped_scenarios()}
-    assert {name: s.episodes for name, s in loaded.items()} == PAPER_TESTS
+    assert {name: s.episodes for name, s in loaded.items() if name in PAPER_TESTS} == PAPER_TESTS
     assert loaded["4"].prior == "four_truss"
-    assert all(s.prior == "three_truss" for n, s in loaded.items() if n != "4")
+    assert all(s.prior == "three_truss" for n, s in loaded.items() if n in PAPER_TESTS and n != "4")
+    assert {name: (s.prior, s.episodes) for name, s in loaded.items()
+            if name not in PAPER_TESTS} == BEYOND_THE_PAPER
     assert all(s.prior_path is not None and s.prior_path.is_file() for s in loaded.values())
 
 

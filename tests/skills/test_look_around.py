@@ -9,7 +9,7 @@ import pytest
 from skills.errors import SkillError
 from skills.look_around import LookAroundConfig, LookAroundSkill
 from skills.perception import TrussPerception
-from skills.types import Event
+from skills.types import Event, TrussDetection
 
 STEM = (0.95, 0.0)
 FOV = (math.radians(69.4), math.radians(55.0))   # the L515-like camera of the simulated rig
@@ -67,6 +67,21 @@ def test_only_the_truss_in_the_predicted_region_is_reported(make_rig, make_truss
     result = skill.execute(make_rig(spheres=make_truss(TARGET) + make_truss(beside)))
     assert any(math.dist(d.position, beside) < 0.03 for d in skill.perception.trusses())
     assert len(result.detections) == 1 and math.dist(result.detections[0].position, TARGET) < 0.03
+
+
+def test_a_fragment_of_a_bigger_cluster_in_the_region_is_not_reported():
+    # tomatoes split off the truss looked for, seen from the side behind the others: a cluster
+    # of their own in the predicted region, with less than half the tomatoes of the truss
+    def cluster(z: float, n: int) -> TrussDetection:
+        return TrussDetection((0.87, 0.0, z), 0.03, n, ())
+
+    skill = LookAroundSkill(TrussPerception())
+    skill.configure(config())
+    truss, fragment, other = cluster(0.40, 8), cluster(0.45, 3), cluster(0.36, 4)
+    assert skill.reported((truss, fragment, other)) == (truss, other)
+    assert skill.reported((fragment,)) == (fragment,)   # alone, it is what there is
+    skill.configure(config(fragment_share=0.0))
+    assert skill.reported((truss, fragment, other)) == (truss, fragment, other)
 
 
 def test_an_unreachable_height_is_retried_higher_before_giving_up(make_rig):
