@@ -20,6 +20,7 @@ from PIL import Image
 from scipy.spatial.transform import Rotation
 
 from reasoner.cli import main
+from reasoner.world_model import open_world_model
 from sim.images import depth_millimetres, visible_tomatoes
 from skills.types import Intrinsics, RGBDImage, TrussDetection
 
@@ -127,8 +128,16 @@ def test_the_run_page_holds_frames_picture_decisions_hypotheses_and_score(
     assert _page_images(episode["page"]).count("png") == report["viewpoints"]
     assert _page_images(episode["page"]).count("svg+xml") == 1  # the world-model picture
     decisions = text[text.index("<h2>Decisions</h2>"):text.index("<h2>Hypotheses</h2>")]
-    assert decisions.count("<tr><td>") == 8  # every decision of the episode, in order
-    assert "refuted(family/1/hypothesis/1,execution/2/region/1,truss1)" in decisions
+    with open_world_model(store=episode["store"]) as wm:
+        _, rows = wm.run_query("SELECT (COUNT(?d) AS ?n) WHERE { GRAPH ?g { ?d a "
+                               "<https://w3id.org/hypograph/core#Decision> } }",
+                               named_graphs=wm.graphs())
+    recorded = int(rows[0]["n"].value)
+    numbers = re.findall(r"<tr><td>(\d+)</td>", decisions)
+    assert numbers == [str(i) for i in range(1, recorded + 1)]  # every decision, in order
+    # the atoms with their IRIs shortened, the refutation among them
+    assert re.search(r"refuted\(family/\d+/hypothesis/\d+,execution/\d+/region/\d+,truss\d\)",
+                     decisions)
     assert "select_looked_regions" in decisions
     hypotheses = text[text.index("<h2>Hypotheses</h2>"):text.index("<h2>Skills</h2>")]
     assert "<td>refuted</td>" in hypotheses and "<td>confirmed</td>" in hypotheses
