@@ -1,15 +1,20 @@
 """Wall time of one simulated episode per situation, and where it goes.
 
-Runs episodes of the shipped scenarios with ``sim.run.run_episode`` and splits each
-episode's wall time into simulation (moving the arm by IK and rendering RGB-D images), perception
-(tomato detection, tracking, clustering), world-model queries, rules (clingo decisions), and
-association (facts, solving, writing the hypotheses); "other" is setup (loading and validating
-the plant model, building the pybullet scene) and the report.
+Runs episodes of the shipped scenarios with ``sim.run.run_episode`` as a worker of
+``hypograph experiment`` runs them: one rig for all episodes, reloaded with each plant, and each
+plant model validated once (:mod:`sim.worker`); ``--fresh`` builds everything per episode, as a
+single ``hypograph run`` does. Each episode's wall time is split into setup (scenario, world
+model with the ontology, plant model: loaded and validated, or remembered), rig (connecting to
+pybullet and loading the arm, or reloading the plant), simulation (moving the arm by IK and
+rendering RGB-D images), perception (tomato detection, tracking, clustering), world-model
+queries, rules (clingo decisions) and association (facts, solving, writing the hypotheses);
+"other" is the rest (ground truth, task records, the report). A second table times the setup
+parts alone, new against reused.
 
-    python bench/episode.py [--episodes 3] [--width 320]     # the table for the README
-    python bench/episode.py --quick                          # CI smoke: 1 episode, 2 situations
+    python bench/episode.py [--episodes 3] [--width 320] [--fresh]   # the tables for the README
+    python bench/episode.py --quick                                  # CI smoke: 1 episode, 2 situations
 
-Target: one episode ≤ 5 s wall on 2 cores, reasoning a small share of it.
+Targets: one episode ≤ 5 s wall on 2 cores; the median episode ≤ 0.25 s.
 """
 
 from __future__ import annotations
@@ -17,6 +22,8 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 try:
@@ -25,15 +32,89 @@ except ImportError:  # run from a checkout without installing
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     from sim.run import run_episode
 
-from sim.scenario import load_scenario, shipped_scenarios
+from reasoner.resources import plant_model_path
+from reasoner.validation import model_violations, parse_turtle, require_valid_plant
+from reasoner.vocabulary import plant_base
+from reasoner.world_model import open_world_model
+from sim import worker
+from sim.camera import CameraModel
+from sim.rig import Rig, RigConfig
+from sim.scenario import find_scenario, load_scenario, shipped_scenarios
 
-PARTS = ("simulation", "perception", "queries", "rules", "association")
+PARTS = ("setup", "rig", "simulation", "perception", "queries", "rules", "association")
+MEDIAN_TARGET = 0.25
+WALL_TARGET = 5.0
+
+
+def episode_table(scenarios: list[Path], episodes: int, width: int) -> list[float]:
+    """Print the split per situation (medians of its episodes); return every episode's wall."""
+    print("| situation | wall (s) | setup | rig | simulation | perception | queries | rules "
+          "| association | other | viewpoints | reasoning share |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    walls: list[float] = []
+    for path in scenarios:
+        name = load_scenario(path).name
+        reports = [run_episode(path, i, width=width) for i in range(episodes)]
+        runs = [r["seconds"] for r in reports]
+        med = {k: statistics.median(r[k] for r in runs) for k in ("total", *PARTS)}
+        other = med["total"] - sum(med[k] for k in PARTS)
+        reasoning = med["queries"] + med["rules"] + med["association"]
+        walls += [r["total"] for r in runs]
+        views = statistics.mean(r["viewpoints"] for r in reports)
+        ms = {k: f"{med[k] * 1000:.0f} ms" for k in PARTS}
+        print(f"| {name} | {med['total']:.2f} | {ms['setup']} | {ms['rig']} | "
+              f"{med['simulation']:.2f} s | {med['perception']:.2f} s | {ms['queries']} | "
+              f"{ms['rules']} | {ms['association']} | {other * 1000:.0f} ms | {views:.1f} | "
+              f"{100 * reasoning / med['total']:.1f} % |")
+    return walls
+
+
+def _median_ms(action: Callable[[int], object], repeats: int) -> float:
+    times = []
+    for i in range(repeats):
+        start = time.perf_counter()
+        action(i)
+        times.append(time.perf_counter() - start)
+    return 1000 * statistics.median(times)
+
+
+def setup_table(scenario: Path, width: int, repeats: int) -> None:
+    """Print the setup parts of one episode timed alone: what a new episode pays, and what it
+    pays in a worker that reuses the rig and remembers the plant model."""
+    spec = load_scenario(scenario)
+    episodes = [spec.episode(i) for i in range(repeats)]
+    camera = CameraModel(width=width, height=width * 3 // 4)
+    model = plant_model_path(spec.prior_path or spec.prior)
+    base = plant_base(model.stem)
+    rig = Rig(episodes[0], RigConfig(camera=camera))
+    require_valid_plant(model, base)
+    rows = [
+        ("scenario: read and sample an episode",
+         _median_ms(lambda i: load_scenario(find_scenario(scenario)).episode(i), repeats), None),
+        ("world model: open, with the ontology and skills",
+         _median_ms(lambda i: open_world_model().close(), repeats), None),
+        ("plant model: parse and validate (shapes, coherence)",
+         _median_ms(lambda i: model_violations(parse_turtle(model, base), base), repeats),
+         _median_ms(lambda i: require_valid_plant(model, base), repeats)),
+        ("rig: pybullet world, arm and plant",
+         _median_ms(lambda i: Rig(episodes[i], RigConfig(camera=camera)).close(), repeats),
+         _median_ms(lambda i: rig.load(episodes[i]), repeats)),
+    ]
+    rig.close()
+    print(f"\nsetup of one episode of {spec.name}, timed alone (median of {repeats}; "
+          "reused: a worker's rig reloaded with the plant, the plant model remembered)\n")
+    print("| part | new (ms) | reused (ms) |")
+    print("|---|---|---|")
+    for label, new, reused in rows:
+        print(f"| {label} | {new:.1f} | {'—' if reused is None else f'{reused:.1f}'} |")
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=3, help="episodes per situation")
     parser.add_argument("--width", type=int, default=320, help="image width (height = 3/4)")
+    parser.add_argument("--fresh", action="store_true",
+                        help="build the rig and validate the plant model for every episode")
     parser.add_argument("--quick", action="store_true", help="1 episode of 2 situations")
     args = parser.parse_args()
     scenarios = shipped_scenarios()
@@ -41,31 +122,20 @@ def main() -> int:
     if args.quick:
         scenarios = [p for p in scenarios if p.stem in ("situation_1", "situation_2_1")]
         episodes = 1
-    print(f"{episodes} episode(s) per situation, {args.width}×{args.width * 3 // 4} images\n")
-    print("| situation | wall (s) | simulation | perception | queries | rules | association "
-          "| other | viewpoints | reasoning share |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    walls: list[float] = []
-    shares: list[float] = []
-    for path in scenarios:
-        name = load_scenario(path).name
-        reports = [run_episode(path, i, width=args.width) for i in range(episodes)]
-        runs = [r["seconds"] for r in reports]
-        med = {k: statistics.median(r[k] for r in runs) for k in ("total", *PARTS)}
-        other = med["total"] - sum(med[k] for k in PARTS)
-        reasoning = med["queries"] + med["rules"] + med["association"]
-        walls += [r["total"] for r in runs]
-        shares.append(reasoning / med["total"])
-        views = statistics.mean(r["viewpoints"] for r in reports)
-        print(f"| {name} | {med['total']:.2f} | {med['simulation']:.2f} s | "
-              f"{med['perception']:.2f} s | {med['queries'] * 1000:.0f} ms | "
-              f"{med['rules'] * 1000:.0f} ms | {med['association'] * 1000:.0f} ms | "
-              f"{other:.2f} s | {views:.1f} | {100 * reasoning / med['total']:.1f} % |")
-    worst = max(walls)
-    print(f"\nmedian episode {statistics.median(walls):.2f} s, slowest {worst:.2f} s; "
-          f"reasoning (queries + rules + association) {100 * max(shares):.1f} % at most")
-    print(f"{'PASS' if worst <= 5.0 else 'FAIL'}: one episode ≤ 5 s wall (slowest {worst:.2f} s)")
-    return 0 if worst <= 5.0 else 1
+    if not args.fresh:
+        worker.start()
+    mode = "everything new per episode" if args.fresh else "a worker's rig and plant models reused"
+    print(f"{episodes} episode(s) per situation, {args.width}×{args.width * 3 // 4} images, "
+          f"{mode}\n")
+    walls = episode_table(scenarios, episodes, args.width)
+    setup_table(scenarios[0], args.width, 3 if args.quick else 10)
+    worst, median = max(walls), statistics.median(walls)
+    print(f"\nmedian episode {median:.2f} s, slowest {worst:.2f} s")
+    print(f"{'PASS' if worst <= WALL_TARGET else 'FAIL'}: one episode ≤ {WALL_TARGET:.0f} s wall "
+          f"(slowest {worst:.2f} s)")
+    print(f"{'PASS' if median <= MEDIAN_TARGET else 'FAIL'}: median episode ≤ {MEDIAN_TARGET} s "
+          f"(median {median:.2f} s)")
+    return 0 if worst <= WALL_TARGET else 1
 
 
 if __name__ == "__main__":

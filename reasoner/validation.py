@@ -19,6 +19,7 @@ user can act on; nothing is loaded unless the whole file passes.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import io
 import math
 import shutil
@@ -34,7 +35,7 @@ from pyshacl import validate as shacl_validate
 from rdflib.namespace import SH
 
 from reasoner.errors import InputError, ValidationError
-from reasoner.resources import ontology_dir, rule_file
+from reasoner.resources import ontology_dir, rule_file, rules_dir
 from reasoner.rule_engine import Fact, atoms, fact, solve
 from reasoner.vocabulary import HG, PREFIXES, RDF_TYPE, TOM
 
@@ -506,18 +507,45 @@ def validate_file(
     return report
 
 
+_VALID_PLANTS: dict[tuple[str, str, str], tuple[ox.Quad, ...]] = {}
+"""The quads of each plant model that passed in this process, by (content hash, base IRI,
+rules folder)."""
+
+
 def require_valid_plant(path: Path, base_iri: str) -> list[ox.Quad]:
     """Parse and check a plant model (shapes and coherence); return its quads, or raise.
+
+    A model that passed is remembered by its content for the rest of the process: the episodes
+    of an experiment, each with a fresh world model, load the same few models hundreds of times,
+    and checking the shapes is most of loading one (tens of milliseconds). A model that fails
+    is checked again at every load.
 
     Raises:
         InputError: the file is missing or does not parse (file and line).
         ValidationError: the model breaks the shapes or is not coherent; the message names the
             file, how many violations and the first, and ``violations`` holds them all.
     """
+    key = _content_key(path, base_iri)
+    if key in _VALID_PLANTS:
+        return list(_VALID_PLANTS[key])
     quads = parse_turtle(path, base_iri)
     violations, _ = model_violations(quads, base_iri)
     if violations:
         raise ValidationError(
             f"{path}: {len(violations)} violation(s), first: {violations[0]}", violations
         )
+    if key is not None:
+        _VALID_PLANTS[key] = tuple(quads)
     return quads
+
+
+def _content_key(path: Path, base_iri: str) -> tuple[str, str, str] | None:
+    """What a plant model's check depends on and may change within a process: the contents of
+    the file and of the shapes, the base IRI and the rules folder (``$HYPOGRAPH_RULES``); None
+    if the file cannot be read (:func:`parse_turtle` then says why)."""
+    try:
+        digest = hashlib.sha256(path.read_bytes())
+        digest.update((ontology_dir() / "shapes.ttl").read_bytes())
+    except OSError:
+        return None
+    return digest.hexdigest(), base_iri, str(rules_dir())

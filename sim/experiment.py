@@ -39,7 +39,11 @@ OUTCOMES = ("true", "undetermined", "false", "error")
 
 def run_one(path: str, episode: int, width: int, split_merged: bool = True,
             planner: str = DEFAULT_PLANNER) -> Report:
-    """Run one episode in a worker; an exception becomes an error record."""
+    """Run one episode in a worker; an exception becomes an error record.
+
+    In a worker of :func:`run_experiment`'s pool the episode runs on the worker's rig
+    (:mod:`sim.worker`), with its plant model validated once per worker.
+    """
     from sim.run import run_episode
 
     try:
@@ -291,7 +295,10 @@ def run_experiment(
             if "error" in done.get((name, i), {"error": ""})]
     start = time.perf_counter()
     if todo:
-        with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool, log.open("a") as sink, tqdm(
+        from sim import worker  # each worker keeps one rig for its episodes
+
+        with ProcessPoolExecutor(max_workers=max(1, jobs), initializer=worker.start) as pool, \
+                log.open("a") as sink, tqdm(
             total=len(todo), desc="episodes", unit="ep", disable=not progress, file=sys.stderr
         ) as bar:
             futures: dict[Future[Report], tuple[str, int]] = {

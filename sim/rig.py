@@ -2,7 +2,8 @@
 
 :class:`Rig` implements :class:`skills.base.CameraRig`, so skills run on it exactly as they
 would on a real arm. It is the only object that owns a pybullet connection. One rig serves many
-episodes: :meth:`Rig.load` swaps the plant and reseeds the sensor noise.
+episodes: :meth:`Rig.load` swaps the plant, puts the arm at rest and reseeds the sensor noise
+(:mod:`sim.worker` keeps one per worker process of an experiment).
 
 Example:
     >>> from sim.scenario import find_scenario, load_scenario
@@ -79,9 +80,13 @@ class Rig:
             self.load(episode, seed=seed)
 
     def load(self, episode: Episode, *, seed: int | None = None) -> None:
-        """Replace the plant by ``episode``'s and reseed the noise (episode seed by default)."""
+        """Replace the plant by ``episode``'s, put the arm at rest and reseed the noise (episode
+        seed by default): the rig is then as a new one built for ``episode`` would be."""
+        self._check_open()
         if self.plant is not None:
             remove_plant(self.client, self.plant)
+            self.plant = None
+        self.arm.rest()
         self.episode = episode
         self.plant = build_plant(self.client, episode)
         self._rng = np.random.default_rng(episode.seed if seed is None else seed)

@@ -128,6 +128,10 @@ class Arm:
         rng = np.random.default_rng(0)
         self._random_seeds = [rng.uniform(self.chain.lower, self.chain.upper)
                               for _ in range(self.config.restarts)]
+        self.rest()
+
+    def rest(self) -> None:
+        """Put the arm in its rest configuration, where it stands when built."""
         self.set_joints(np.array(_REST_POSES[0]))
 
     def set_joints(self, q: FloatArray) -> None:

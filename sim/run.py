@@ -40,6 +40,7 @@ from sim.rig import Rig, RigConfig
 from sim.scenario import check_against_model, find_scenario, load_scenario
 from sim.scenario_spec import Scenario
 from sim.scoring import score_detections
+from sim.worker import episode_rig
 
 DEFAULT_SCENARIO = "situation_2_1"
 
@@ -93,6 +94,11 @@ def run_episode(
     fails after its task started records the task as abandoned, with the error.
     ``save_images`` saves every camera frame (:mod:`sim.images`) and records the files in the
     world model; ``html`` writes the episode's report page there.
+
+    The report's ``seconds`` split the wall time: ``setup`` (scenario, world model, plant
+    model), ``rig`` (building the rig, or reloading a worker's: :mod:`sim.worker`), then the
+    skills (``simulation``, ``perception``) and the reasoning (``queries``, ``rules``,
+    ``association``).
     """
     start = time.perf_counter()
     camera = CameraModel(width=width, height=width * 3 // 4)
@@ -100,7 +106,9 @@ def run_episode(
     page = None if html is None else check_page(Path(html))
     setup = setup_episode(scenario_file, episode, seed, store=store, endpoint=endpoint,
                           plant=plant)
-    with setup.wm as wm, Rig(setup.episode, RigConfig(camera=camera, gui=gui)) as rig:
+    prepared = time.perf_counter()
+    with setup.wm as wm, episode_rig(setup.episode, camera, gui=gui) as rig:
+        built = time.perf_counter()
         skills = RigSkills(rig, keep_images=images is not None or page is not None,
                            split_merged=split_merged)
         task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}",
@@ -126,6 +134,8 @@ def run_episode(
             "queries": round(result.timing.queries, 4),
             "rules": round(result.timing.rules, 4),
             "association": round(result.timing.association, 4),
+            "setup": round(prepared - start, 3),
+            "rig": round(built - prepared, 3),
         }
         if images is not None or page is not None:
             frames = episode_frames(wm, task, skills.results)

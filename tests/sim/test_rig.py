@@ -129,3 +129,19 @@ def test_loading_another_episode_replaces_the_plant(rig):
     bodies = {p.getBodyUniqueId(i, physicsClientId=rig.client)
               for i in range(p.getNumBodies(physicsClientId=rig.client))}
     assert not (first - set(rig.plant.all())) & bodies
+
+
+def test_a_reloaded_rig_moves_and_renders_as_a_new_one(rig):
+    # the module's rig has served other episodes and left its arm elsewhere
+    rig.load(episode("2.1", 1))
+    assert rig.move_camera(*side_view(episode("2.1", 1), 0.5)).reached
+    target = episode("3.3", 2)
+    rig.load(target)
+    with Rig(target, rig.config) as new:
+        for view in (None, side_view(target, 0.4), ((0.55, 0.0, 0.7), (0.95, 0.0, 0.7))):
+            if view is not None:
+                assert rig.move_camera(*view) == new.move_camera(*view)
+            old_image, new_image = rig.capture(), new.capture()
+            assert np.array_equal(old_image.camera_pose, new_image.camera_pose)
+            assert np.array_equal(old_image.rgb, new_image.rgb)
+            assert np.array_equal(old_image.depth, new_image.depth)
