@@ -32,6 +32,12 @@ MAX_HYPOTHESES = 32
 SOLVE_TIMEOUT = 5.0
 """Default bound (s) on one association: matching and prediction (``--solve-timeout``)."""
 
+SEARCH = ("--opt-strategy=usc",)
+"""How clingo searches for the optimal matchings: core-guided (it closes in on the fewest
+outliers from below, where the default descends through every worse matching first: at 50
+trusses / 60 detections a third of the time, and it tells the optimum sooner). The same answer
+sets either way."""
+
 
 def mm(metres: float) -> int:
     """Metres as integer millimetres, the unit of the rules."""
@@ -167,7 +173,7 @@ class Associator:
         evidence, regions = self.evidence_facts(task)
         result = solve([rule_file("association")], [*model, *detections, *evidence],
                        optimal_only=True, max_models=self.max_hypotheses + 1,
-                       statistics=statistics, timeout=self.solve_timeout)
+                       statistics=statistics, timeout=self.solve_timeout, options=SEARCH)
         bound = len(result.models) > self.max_hypotheses
         incomplete = "time_bound" if result.timed_out else "hypothesis_bound" if bound else None
         if result.timed_out:
@@ -185,11 +191,10 @@ class Associator:
             return AssociationOutcome(family, seconds=time.perf_counter() - start,
                                       rules=result.stats.rules, incomplete=incomplete)
         order = {iri.value: i for i, iri in enumerate(iris)}
-        matchings = []
-        for m in result.models[: self.max_hypotheses]:
-            assign = {str(d): str(t) for d, t in atoms(m, "assign", 2)}
-            outliers = sorted((str(d) for (d,) in atoms(m, "outlier", 1)), key=order.__getitem__)
-            matchings.append((assign, outliers))
+        read = _MatchingReader()
+        matchings = [read(m) for m in result.models[: self.max_hypotheses]]
+        for _, outliers in matchings:
+            outliers.sort(key=order.__getitem__)
         matchings.sort(key=lambda am: sorted((order[d], t) for d, t in am[0].items()))
         left = None if self.solve_timeout is None else max(
             0.001, self.solve_timeout - (time.perf_counter() - start))
@@ -243,3 +248,34 @@ class Associator:
         for h, t, lo, hi in atoms(result.models[0], "predicted", 4):
             out[int(h)][str(t)] = (int(lo), int(hi))
         return out
+
+
+class _MatchingReader:
+    """Reads the matching of one answer set of association.lp: assign/2 and outlier/1, the only
+    atoms it shows.
+
+    One pass over the atoms, with each identifier turned into text once for all answer sets (at
+    50 trusses / 60 detections, reading them atom by atom and in clingo's order took a tenth of
+    the association).
+    """
+
+    def __init__(self) -> None:
+        self._names: dict[Fact, str] = {}
+
+    def _name(self, symbol: Fact) -> str:
+        name = self._names.get(symbol)
+        if name is None:
+            name = self._names[symbol] = str(value(symbol))
+        return name
+
+    def __call__(self, model: AnswerSet) -> tuple[dict[str, str], list[str]]:
+        """The detections each matched to a truss, and the outliers (in no particular order)."""
+        assign: dict[str, str] = {}
+        outliers: list[str] = []
+        for symbol in model:
+            arguments = symbol.arguments
+            if symbol.name == "assign":
+                assign[self._name(arguments[0])] = self._name(arguments[1])
+            else:
+                outliers.append(self._name(arguments[0]))
+        return assign, outliers

@@ -21,14 +21,18 @@ Example:
 from __future__ import annotations
 
 import logging
+import os
+import re
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import clingo
+from clingo import ast
 
 from reasoner.errors import RuleError
+from reasoner.watchdog import WATCHDOG
 
 _log = logging.getLogger(__name__)
 
@@ -172,6 +176,7 @@ def solve(
     project: bool = False,
     statistics: bool = False,
     timeout: float | None = None,
+    options: Sequence[str] = (),
 ) -> SolveResult:
     """Ground the rule files with the facts and enumerate the answer sets.
 
@@ -187,6 +192,8 @@ def solve(
         timeout: a bound (seconds) on grounding and search together; past it the search is
             stopped and the result says ``timed_out``. (clingo cannot interrupt grounding: a
             grounding that alone runs past the bound is not searched at all.) None: no bound.
+        options: further clingo options that change how the answer sets are searched for, not
+            which they are (``--opt-strategy=usc``), or set a ``#const`` (``--const=n=5``).
 
     Returns:
         The shown atoms of each answer set, and how the run went.
@@ -197,7 +204,7 @@ def solve(
             misspelt predicate, a missing input, a string where a number belongs), or if a
             fact is not an atom.
     """
-    arguments = ["--models=0"]
+    arguments = ["--models=0", *options]
     if optimal_only:
         arguments.append("--opt-mode=optN")
     if project:
@@ -213,11 +220,10 @@ def solve(
                 backend.add_rule([backend.add_atom(symbol)])
     except RuntimeError as error:
         raise RuleError(f"a fact is not an atom: {error}") from None
-    for path in rule_files:
-        try:
-            control.load(str(path))
-        except RuntimeError as error:
-            raise RuleError(messages.describe(f"cannot load rule file {path}", error)) from None
+    with ast.ProgramBuilder(control) as builder:
+        for path in rule_files:
+            for statement in _parsed(path, messages):
+                builder.add(statement)
     try:
         control.ground([("base", [])])
     except RuntimeError as error:
@@ -229,23 +235,16 @@ def solve(
     grounded = time.perf_counter()
 
     models: list[frozenset[clingo.Symbol]] = []
-    stopped = timed_out = False
+    stopped = False
     deadline = None if timeout is None else start + timeout
     if deadline is not None and grounded >= deadline:
         return SolveResult(models=[], satisfiable=False, exhausted=False,
                            stats=SolveStats(grounded - start, 0.0, None),
                            messages=list(messages.other), timed_out=True)
-    with control.solve(yield_=True, async_=True) as handle:
-        while True:
-            handle.resume()
-            left = None if deadline is None else max(0.0, deadline - time.perf_counter())
-            if not handle.wait(left):
-                handle.cancel()
-                timed_out = True
-                break
-            model = handle.model()
-            if model is None:
-                break
+    # The search runs in this thread (handing each model over from a thread of its own costs a
+    # scheduling slice per model on a busy machine); the watchdog interrupts it at the deadline.
+    with WATCHDOG.watch(control, deadline), control.solve(yield_=True) as handle:
+        for model in handle:
             if optimal_only and model.cost and not model.optimality_proven:
                 continue
             models.append(frozenset(model.symbols(shown=True)))
@@ -253,6 +252,7 @@ def solve(
                 stopped = True
                 break
         outcome = handle.get()
+    timed_out = not stopped and bool(outcome.interrupted)
     solved = time.perf_counter()
 
     rules: int | None = None
@@ -306,6 +306,90 @@ def read_facts(path: Path) -> list[clingo.Symbol]:
 def write_facts(path: Path, facts: Iterable[clingo.Symbol]) -> None:
     """Write facts as a ``.lp`` file, one per line, to run a rule file on them with ``clingo``."""
     path.write_text("".join(f"{symbol}.\n" for symbol in facts), encoding="utf-8")
+
+
+@dataclass(frozen=True)
+class _Parsed:
+    """One rule file as clingo's parser read it, with what it said and the files it read."""
+
+    statements: tuple[ast.AST, ...]
+    messages: tuple[tuple[clingo.MessageCode, str], ...]
+    stamps: tuple[tuple[str, int, int, int], ...]
+
+
+_PARSED: dict[str, _Parsed] = {}
+
+_SETTLED = 1_000_000_000
+"""Nanoseconds a file must have been left alone before it was read for its stamp to be trusted
+(timestamps are coarse: a file rewritten right after it was read may keep its stamp)."""
+
+
+def _stamps(files: Iterable[str]) -> tuple[tuple[str, int, int, int], ...] | None:
+    """Each file's path, inode, size and modification time; None if one cannot be read."""
+    try:
+        stats = [(name, os.stat(name)) for name in sorted(files)]
+    except OSError:
+        return None
+    return tuple((name, st.st_ino, st.st_size, st.st_mtime_ns) for name, st in stats)
+
+
+_INCLUDE = re.compile(rb'#include\s*"([^"]+)"')
+
+
+def _included(path: Path) -> set[str]:
+    """``path`` and every file it names in an ``#include``, recursively (resolved as clingo does:
+    beside the including file, else from the working directory), even one that holds no
+    statement, which the parsed statements would not name."""
+    found: set[str] = set()
+    todo = [path.resolve()]
+    while todo:
+        file = todo.pop()
+        if str(file) in found:
+            continue
+        found.add(str(file))
+        try:
+            text = file.read_bytes()
+        except OSError:
+            continue
+        for name in _INCLUDE.findall(text):
+            relative = Path(name.decode("utf-8", "replace"))
+            beside = file.parent / relative
+            todo.append((beside if beside.exists() else relative).resolve())
+    return found
+
+
+def _parsed(path: Path, messages: _Messages) -> tuple[ast.AST, ...]:
+    """The statements of a rule file and the files it ``#include``s, parsed once per version.
+
+    Parsing is a good part of a small solve (0.4 of 3 ms), a look at the files' stamps a few
+    microseconds. A file changed within a second before it was read is parsed again next time.
+    The parser's messages come with every call.
+    """
+    key = os.path.abspath(path)
+    cached = _PARSED.get(key)
+    if cached is not None and _stamps(name for name, *_ in cached.stamps) == cached.stamps:
+        for code, message in cached.messages:
+            messages(code, message)
+        return cached.statements
+    statements: list[ast.AST] = []
+    said: list[tuple[clingo.MessageCode, str]] = []
+
+    def log(code: clingo.MessageCode, message: str) -> None:
+        said.append((code, message))
+        messages(code, message)
+
+    read_at = time.time_ns()
+    try:
+        ast.parse_files([str(path)], statements.append, logger=log, message_limit=100)
+    except RuntimeError as error:
+        raise RuleError(messages.describe(f"cannot load rule file {path}", error)) from None
+    stamps = _stamps(_included(path) | {str(Path(s.location.begin.filename).resolve())
+                                        for s in statements})
+    if stamps is not None and all(mtime < read_at - _SETTLED for *_, mtime in stamps):
+        _PARSED[key] = _Parsed(tuple(statements), tuple(said), stamps)
+    else:
+        _PARSED.pop(key, None)
+    return tuple(statements)
 
 
 class _Messages:

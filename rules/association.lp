@@ -4,9 +4,10 @@
 % truss is at most one detection). The optimal answer sets (fewest outliers) are the hypotheses.
 % All lengths are integers in millimetres; identifiers may be constants (t1) or strings (IRIs).
 %
-%   clingo association.lp FACTS.lp --opt-mode=optN 0
+%   clingo association.lp FACTS.lp --opt-mode=optN 0 [--opt-strategy=usc]
 %
 % and keep only the answers found once the optimum is proven (in Python: optimality_proven).
+% The core-guided strategy (usc) gives the same answers, much sooner for large cases.
 % Nothing but assign/2 is chosen, so the answer sets need no projection.
 %
 % Input
@@ -80,15 +81,42 @@ crowded(D, T) :- tomatoes(D, N), tomato_range(T, _, Hi), ttol(K), N > Hi + K.
 cand(D, T) :-
     detection(D, Z, _), span(T, Lo, Hi), Lo <= Z, Z <= Hi, not off_axis(D, T), not crowded(D, T).
 
-% D1 as T1 and D2 as T2 (T1 below T2) cannot hold together: their heights break the relation,
-% or, for trusses without a chain of spacings between them, their order.
-:- assign(D1, T1), assign(D2, T2), linked(T1, T2), reach(T1, T2, Lo, _), D1 != D2,
-   detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < Lo - Tol.
-:- assign(D1, T1), assign(D2, T2), linked(T1, T2), reach(T1, T2, _, Hi), D1 != D2,
-   detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 > Hi + Tol.
-unlinked(T1, T2) :- truss(T1, R1), truss(T2, R2), R1 < R2, not linked(T1, T2).
-:- assign(D1, T1), assign(D2, T2), unlinked(T1, T2), D1 != D2,
-   detection(D1, Z1, _), detection(D2, Z2, _), tol(Tol), Z2 - Z1 < -Tol.
+% --- Relations between two matched detections ----------------------------------------------
+% D1 as T1 and D2 as T2 (T1 below T2) need z(D2) - z(D1) >= L for every below(T1, T2, L) and
+% z(D2) - z(D1) <= U for every above(T1, T2, U): the relation of linked trusses, or, for trusses
+% without a chain of spacings between them, their order.
+below(T1, T2, Lo - Tol) :- linked(T1, T2), reach(T1, T2, Lo, _), tol(Tol).
+above(T1, T2, Hi + Tol) :- linked(T1, T2), reach(T1, T2, _, Hi), tol(Tol).
+below(T1, T2, -Tol) :- truss(T1, R1), truss(T2, R2), R1 < R2, not linked(T1, T2), tol(Tol).
+
+% Stated for every pair of candidates, these checks would ground one constraint per pair that
+% breaks them (100k at 50 trusses / 60 detections). They ground instead through height buckets
+% of `bucket` mm (an order encoding): each candidate D1 of T1 forbids, per relation to T2, the
+% buckets of T2's candidates wholly beyond its bound with one constraint, and compares heights
+% one by one only in the bucket the bound falls into. Any width gives the same answer sets: it
+% trades the atoms of the order (one per bucket a truss's candidates span) against the
+% comparisons in a bucket. (Z / W truncates, which keeps the buckets in height order.)
+#const bucket = 64.
+at(D, T, Z, Z / bucket) :- cand(D, T), detection(D, Z, _).
+buckets(T, Lo, Hi) :- cand(_, T), Lo = #min { B : at(_, T, _, B) }, Hi = #max { B : at(_, T, _, B) }.
+from(T, B) :- assign(D, T), at(D, T, _, B).          % T's detection lies in bucket B or higher
+from(T, B) :- from(T, B + 1), buckets(T, Lo, _), B >= Lo.
+upto(T, B) :- assign(D, T), at(D, T, _, B).          % ... in bucket B or lower
+upto(T, B) :- upto(T, B - 1), buckets(T, _, Hi), B <= Hi.
+
+% z(D2) < z(D1) + L: in a bucket below the bound's (all of T2's candidates when the bound lies
+% above their buckets), or in the bound's bucket and lower.
+:- assign(D1, T1), at(D1, T1, Z1, _), below(T1, T2, L), upto(T2, (Z1 + L) / bucket - 1).
+:- assign(D1, T1), at(D1, T1, Z1, _), below(T1, T2, L), buckets(T2, _, Hi),
+   (Z1 + L) / bucket - 1 > Hi, upto(T2, Hi).
+:- assign(D1, T1), at(D1, T1, Z1, _), below(T1, T2, L),
+   assign(D2, T2), at(D2, T2, Z2, (Z1 + L) / bucket), Z2 < Z1 + L.
+% z(D2) > z(D1) + U: likewise above.
+:- assign(D1, T1), at(D1, T1, Z1, _), above(T1, T2, U), from(T2, (Z1 + U) / bucket + 1).
+:- assign(D1, T1), at(D1, T1, Z1, _), above(T1, T2, U), buckets(T2, Lo, _),
+   (Z1 + U) / bucket + 1 < Lo, from(T2, Lo).
+:- assign(D1, T1), at(D1, T1, Z1, _), above(T1, T2, U),
+   assign(D2, T2), at(D2, T2, Z2, (Z1 + U) / bucket), Z2 > Z1 + U.
 
 % --- The matching --------------------------------------------------------------------------
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import random
 import subprocess
 import sys
 from pathlib import Path
@@ -186,6 +187,32 @@ CASES = [
     ),
     pytest.param(
         None,
+        SPACED_ONLY + "detection(d1, 500, 0). detection(d2, 640, 0).",
+        {answer("assign(d1,t1) assign(d2,t2)"), answer("assign(d1,t2) assign(d2,t3)")},
+        id="neighbours-exactly-at-the-lower-bound-fit",
+    ),
+    pytest.param(
+        None,
+        SPACED_ONLY + "detection(d1, 500, 0). detection(d2, 639, 0).",
+        {answer(f"assign({d},{t}) outlier({o})") for d, o in (("d1", "d2"), ("d2", "d1"))
+         for t in ("t1", "t2", "t3")},
+        id="one-mm-below-the-lower-bound-only-one-of-the-two-is-a-truss",
+    ),
+    pytest.param(
+        None,
+        SPACED_ONLY + "detection(d1, 500, 0). detection(d2, 820, 0).",
+        {answer("assign(d1,t1) assign(d2,t2)"), answer("assign(d1,t2) assign(d2,t3)"),
+         answer("assign(d1,t1) assign(d2,t3)")},
+        id="neighbours-exactly-at-the-upper-bound-fit",
+    ),
+    pytest.param(
+        None,
+        SPACED_ONLY + "detection(d1, 500, 0). detection(d2, 821, 0).",
+        {answer("assign(d1,t1) assign(d2,t3)")},
+        id="one-mm-above-the-upper-bound-they-skip-a-truss",
+    ),
+    pytest.param(
+        None,
         "truss(t1, 1). truss(t2, 2). abs_range(t1, 300, 800). abs_range(t2, 300, 800). "
         "tolerance(20). detection(d1, 500, 0). detection(d2, 490, 0).",
         {answer("assign(d1,t1) assign(d2,t2)"), answer("assign(d1,t2) assign(d2,t1)")},
@@ -262,3 +289,49 @@ def _predicted_ranges(
     facts += [fact("assoc", hypothesis, Function(str(d)), Function(str(t))) for d, t in assigned]
     result = solve([rule_file("prediction")], facts)
     return [(int(lo), int(hi)) for _, _, lo, hi in atoms(result.models[0], "predicted", 4)]
+
+
+def _random_case(seed: int) -> str:
+    """A small plant with a partial chain of spacings and detections around it (seeded); some
+    detections lie exactly at the bound of a relation to the one before."""
+    rng = random.Random(seed)
+    n = rng.randint(2, 5)
+    tol = rng.choice((0, 5, 20, 33))
+    text = [f"tolerance({tol})."]
+    low = rng.randint(-50, 400)
+    bounds = [0]
+    for rank in range(1, n + 1):
+        lo = low + (rank - 1) * rng.randint(100, 250)
+        text.append(f"truss(t{rank}, {rank}). abs_range(t{rank}, {lo}, {lo + rng.randint(50, 600)}).")
+        if rank > 1 and rng.random() < 0.8:  # now and then a truss without a spacing below it
+            s_lo = rng.randint(60, 250)
+            s_hi = s_lo + rng.randint(0, 120)
+            text.append(f"spacing(t{rank - 1}, t{rank}, {s_lo}, {s_hi}).")
+            bounds += [s_lo - 2 * tol, s_hi + 2 * tol]
+    top = low + n * 300
+    z = rng.randint(low - 100, top)
+    for d in range(1, rng.randint(2, 6) + 1):
+        z = z + rng.choice(bounds) + rng.choice((-1, 0, 1)) if rng.random() < 0.5 else \
+            rng.randint(low - 100, top)
+        text.append(f"detection(d{d}, {z}, 0).")
+    if rng.random() < 0.3:
+        e = rng.randint(low, top)
+        text.append(f"empty(e1, {e}, {e + rng.randint(20, 300)}).")
+    return " ".join(text)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_the_height_buckets_change_no_answer(seed: int) -> None:
+    # The relation checks ground through height buckets; their width trades rules for
+    # comparisons and must not change an answer. A width of 10^9 puts every candidate into one
+    # bucket, where the checks compare the two heights of every pair: the plain reading.
+    facts = parse_facts(_random_case(seed))
+    seen = {
+        width: {
+            frozenset(str(atom) for atom in model)
+            for model in solve([rule_file("association")], facts, optimal_only=True,
+                               options=() if width is None else (f"--const=bucket={width}",)).models
+        }
+        for width in (None, 1, 7, 10**9)
+    }
+    assert seen[None] == seen[1] == seen[7] == seen[10**9], _random_case(seed)

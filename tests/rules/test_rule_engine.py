@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import doctest
+import os
+import time
 from pathlib import Path
 
 import clingo
@@ -167,3 +169,71 @@ def test_a_solve_within_its_time_bound_is_exhausted(tmp_path: Path) -> None:
     rules = _rules(tmp_path, "{ p(1..3) }.\n#show p/1.")
     result = solve([rules], [], timeout=5.0)
     assert not result.timed_out and result.exhausted and len(result.models) == 8
+
+
+
+def _settle(*paths: Path, age: float = 3600.0) -> None:
+    """Date the files back (by ``age`` s), as a rule file that was not just written is."""
+    then = time.time() - age
+    for path in paths:
+        os.utime(path, (then, then))
+
+
+def test_a_settled_rule_file_is_parsed_once(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    rules = _rules(tmp_path, "q :- p.\n#defined p/0.\n")
+    _settle(rules)
+    calls: list[object] = []
+    parse = rule_engine.ast.parse_files
+    monkeypatch.setattr(rule_engine.ast, "parse_files",
+                        lambda *args, **kwargs: calls.append(args) or parse(*args, **kwargs))
+    for _ in range(3):
+        solve([rules], [fact("p")])
+    assert len(calls) == 1
+
+
+def test_a_rule_file_just_written_is_parsed_every_time(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # its stamp cannot tell a change that comes within the same clock tick
+    rules = _rules(tmp_path, "q :- p.\n#defined p/0.\n")
+    calls: list[object] = []
+    parse = rule_engine.ast.parse_files
+    monkeypatch.setattr(rule_engine.ast, "parse_files",
+                        lambda *args, **kwargs: calls.append(args) or parse(*args, **kwargs))
+    for _ in range(3):
+        solve([rules], [fact("p")])
+    assert len(calls) == 3
+
+
+def test_a_rule_file_changed_on_disk_is_read_again(tmp_path: Path) -> None:
+    # a change to the file or to a file it includes shows in the next solve
+    part = _rules(tmp_path, "p(1).\n", "part.lp")
+    rules = _rules(tmp_path, '#include "part.lp".\nq(X) :- p(X).\n#show q/1.\n')
+    _settle(part, rules)
+    assert atoms(solve([rules], []).models[0], "q", 1) == [(1,)]
+    part.write_text("p(2).\n", encoding="utf-8")
+    _settle(part, age=1800.0)
+    assert atoms(solve([rules], []).models[0], "q", 1) == [(2,)]
+    rules.write_text('#include "part.lp".\nq(X + 1) :- p(X).\n#show q/1.\n', encoding="utf-8")
+    _settle(rules, age=1800.0)
+    assert atoms(solve([rules], []).models[0], "q", 1) == [(3,)]
+
+
+def test_parser_warnings_come_with_every_solve(tmp_path: Path) -> None:
+    part = _rules(tmp_path, "p.\n", "part.lp")
+    rules = _rules(tmp_path, '#include "part.lp".\n#include "part.lp".\n')
+    _settle(part, rules)
+    first, second = solve([rules], []), solve([rules], [])
+    assert first.messages and first.messages == second.messages
+
+
+def test_an_included_file_without_statements_is_watched_too(tmp_path: Path) -> None:
+    part = _rules(tmp_path, "", "part.lp")
+    rules = _rules(tmp_path, '#include "part.lp".\n#defined p/0.\n#show p/0.\n')
+    _settle(part, rules)
+    assert solve([rules], []).models == [frozenset()]
+    part.write_text("p.\n", encoding="utf-8")
+    _settle(part, age=1800.0)
+    assert atoms(solve([rules], []).models[0], "p", 0) == [()]
