@@ -108,10 +108,6 @@ class Backend(Protocol):
         """Add quads in one transaction: all are written or none."""
         ...
 
-    def drop_graph(self, graph: ox.NamedNode) -> None:
-        """Remove a named graph and its quads."""
-        ...
-
     def graphs(self) -> list[ox.NamedNode]:
         """The named graphs in the store."""
         ...
@@ -324,10 +320,6 @@ class LocalStore:
             self._store.extend(quads)
         except OSError as error:
             raise StoreError(f"write failed: {error}") from None
-
-    def drop_graph(self, graph: ox.NamedNode) -> None:
-        if self._store.contains_named_graph(graph):
-            self._store.remove_graph(graph)
 
     def graphs(self) -> list[ox.NamedNode]:
         return sorted(
@@ -565,9 +557,6 @@ class RemoteStore:
     def insert(self, quads: Sequence[ox.Quad]) -> None:
         if quads:
             self._post(self.update_url, [("update", insert_data(quads))], "*/*")
-
-    def drop_graph(self, graph: ox.NamedNode) -> None:
-        self._post(self.update_url, [("update", f"DROP SILENT GRAPH {graph}")], "*/*")
 
     def graphs(self) -> list[ox.NamedNode]:
         _, rows = self.select("SELECT DISTINCT ?g WHERE { GRAPH ?g { } }", name="the graph list")

@@ -1,16 +1,22 @@
 """Frames: where the plant is (the localisation graph), and positions composed along chains.
 
-Named graphs: one localisation graph per plant (``localisation_graph(plant)``) holds the plant
-frame's pose in the robot base frame, as the robot's localisation gives it; :class:`Frames`
-replaces it (its one owner) and reads it together with the plant's prior graph. There is no
-world frame: a position in another frame is the chain of connections that leads to it (found by
-the property-path query ``select_connection_chain``), composed in numpy by
+Named graphs: one localisation graph per plant (``localisation_graph(plant)``) holds the poses
+of the plant frame in the robot base frame, as the robot's localisation gave them. It is
+append-only, like every graph of the world model: each pose is a new ``sosa:Observation`` of the
+plant with a fresh IRI, its time and a geometric connection as its result, and the current pose
+is the one the query ``select_plant_pose`` picks (the latest; a tie broken by IRI, so every
+reader picks the same). Two robots that pose one plant at once on a shared server thus leave two
+poses, never one connection with two sets of values. There is no world frame: a position in
+another frame is the chain of connections that leads to it (found in the plant's prior graph by
+the property-path query ``select_connection_chain``, with the current pose), composed in numpy by
 :class:`~reasoner.geometry.FrameGraph`.
 """
 
 from __future__ import annotations
 
 import math
+import time
+import uuid
 from collections.abc import Sequence
 
 import pyoxigraph as ox
@@ -18,16 +24,19 @@ from pyoxigraph import Literal, NamedNode, Quad
 
 from reasoner.errors import MeasurementError
 from reasoner.geometry import FrameGraph, Position, connection_from_row, yaw_quaternion
-from reasoner.store import Backend
+from reasoner.store import Backend, Row
 from reasoner.vocabulary import (
     HG,
     RDF_TYPE,
     RDFS_LABEL,
     ROBOT_FRAME,
+    SOSA,
     localisation_graph,
     plant_base,
+    plant_iri,
 )
 from reasoner.world_model.prior import PriorGraphs
+from reasoner.world_model.terms import now
 from skills.types import Vec3
 
 
@@ -39,20 +48,37 @@ def pose_values(position: Sequence[float], yaw: float) -> list[float]:
     return values
 
 
-def pose_quads(plant: str, frame: NamedNode, position: Sequence[float], yaw: float) -> list[Quad]:
-    """The localisation graph of ``plant``: ``frame`` at ``position`` (x, y, z) and ``yaw``
-    (radians about z) in the robot base frame, as one geometric connection."""
+def pose_iri(plant: str) -> NamedNode:
+    """A fresh IRI for a pose of ``plant``: it starts with the nanosecond it was made, so that of
+    two poses recorded in one millisecond the later one sorts last (``select_plant_pose``)."""
+    return NamedNode(f"{plant_base(plant)}pose/{time.time_ns():020d}-{uuid.uuid4().hex[:12]}")
+
+
+def pose_quads(
+    plant: str, frame: NamedNode, position: Sequence[float], yaw: float, *,
+    pose: NamedNode | None = None, at: Literal | None = None,
+) -> list[Quad]:
+    """One pose of ``plant`` for its localisation graph: ``frame`` at ``position`` (x, y, z) and
+    ``yaw`` (radians about z) in the robot base frame, as the result (one geometric connection,
+    ``POSE/poseInRobotFrame``) of an observation of the plant, ``pose`` (default: a fresh
+    :func:`pose_iri`), made ``at`` (default: now)."""
     graph = localisation_graph(plant)
-    pose = NamedNode(plant_base(plant) + "poseInRobotFrame")
+    pose = pose or pose_iri(plant)
+    result = NamedNode(pose.value + "/poseInRobotFrame")
     qx, qy, qz, qw = yaw_quaternion(yaw)
     x, y, z = (float(v) for v in position)
-    triples: list[tuple[NamedNode, NamedNode | Literal]] = [
+    observation: list[tuple[NamedNode, NamedNode | Literal]] = [
+        (RDF_TYPE, SOSA.Observation), (SOSA.hasFeatureOfInterest, plant_iri(plant)),
+        (SOSA.hasResult, result), (SOSA.resultTime, at or now()),
+    ]
+    connection: list[tuple[NamedNode, NamedNode | Literal]] = [
         (RDF_TYPE, HG.GeometricConnection), (HG.source, ROBOT_FRAME), (HG.target, frame),
         (HG.expressedIn, ROBOT_FRAME), (HG.x, Literal(x)), (HG.y, Literal(y)),
         (HG.z, Literal(z)), (HG.qx, Literal(qx)), (HG.qy, Literal(qy)),
         (HG.qz, Literal(qz)), (HG.qw, Literal(qw)),
     ]
-    quads = [Quad(pose, p, o, graph) for p, o in triples]
+    quads = [Quad(pose, p, o, graph) for p, o in observation]
+    quads += [Quad(result, p, o, graph) for p, o in connection]
     quads.append(Quad(ROBOT_FRAME, RDF_TYPE, HG.Frame, graph))
     quads.append(Quad(ROBOT_FRAME, RDFS_LABEL, Literal("robot base frame"), graph))
     return quads
@@ -61,8 +87,9 @@ def pose_quads(plant: str, frame: NamedNode, position: Sequence[float], yaw: flo
 class Frames(PriorGraphs):
     """The localisation graphs, and positions read along the prior and localisation graphs.
 
-    Chains of connections change only when a plant is loaded or posed, which this world model
-    does itself (one writer per plant), so they are cached until then.
+    Chains of connections change only when a plant is loaded or posed, so they are cached until
+    this world model does either (a pose another writer records later is seen by a world model
+    opened after it).
     """
 
     def __init__(self, backend: Backend) -> None:
@@ -74,13 +101,10 @@ class Frames(PriorGraphs):
         super()._forget()
 
     def set_plant_pose(self, plant: str, position: Sequence[float], yaw: float = 0.0) -> None:
-        """Record where the plant frame is in the robot base frame (from localisation).
-
-        The localisation graph holds only the latest pose: it is replaced, by its one owner.
-        """
+        """Record where the plant frame is in the robot base frame (from localisation): a new
+        pose, which is the current one from now on (earlier poses stay, as a record)."""
         values = pose_values(position, yaw)
         quads = pose_quads(plant, self._frame(plant), values, yaw)
-        self._drop_graph(localisation_graph(plant))
         self._write(quads)
         self._chains = {k: v for k, v in self._chains.items() if k[0] != plant}
 
@@ -91,11 +115,18 @@ class Frames(PriorGraphs):
             self._chains[key] = self._query_frame_graph(plant, obj)
         return self._chains[key]
 
+    def plant_pose(self, plant: str) -> Row | None:
+        """The current pose of ``plant`` (a row of ``select_plant_pose``), or None if it has none."""
+        rows = self.select("select_plant_pose", {"plant": plant_iri(plant)},
+                           default_graph=[localisation_graph(plant)])
+        return rows[0] if rows else None
+
     def _query_frame_graph(self, plant: str, obj: NamedNode) -> FrameGraph:
         rows = self.select("select_connection_chain", {"object": obj},
-                           default_graph=[self.prior_graph(plant), localisation_graph(plant)])
+                           default_graph=[self.prior_graph(plant)])
+        pose = self.plant_pose(plant)
         plain = [{k: (v.value if not isinstance(v, ox.Triple) else str(v)) for k, v in r.items()}
-                 for r in rows]
+                 for r in [*rows, *([pose] if pose is not None else [])]]
         return FrameGraph([connection_from_row(r) for r in plain])
 
     def position(self, plant: str, obj: NamedNode, frame: NamedNode = ROBOT_FRAME) -> Position:

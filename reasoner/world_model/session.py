@@ -210,9 +210,6 @@ class Session:
         """Write quads whose effect on the caches the caller handles itself."""
         self._backend.insert(quads)
 
-    def _drop_graph(self, graph: NamedNode) -> None:
-        self._backend.drop_graph(graph)
-
     def _forget(self) -> None:
         """Drop whatever was cached from earlier reads (nothing here)."""
 

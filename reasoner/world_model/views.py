@@ -85,17 +85,21 @@ class DecisionView:
 
 
 def plant_model(wm: WorldModel, plant: str) -> tuple[list[ModelObject], list[Connection]]:
-    """The objects, frames and connections of ``plant``'s model and of its localisation."""
+    """The objects, frames and connections of ``plant``'s model and its current pose (of the
+    poses its localisation recorded)."""
     graphs = [wm.prior_graph(plant), localisation_graph(plant)]
     objects: dict[str, ModelObject] = {}
     for r in wm.select("select_model_objects", default_graph=graphs):
         iri = node(r, "object")
         objects.setdefault(iri.value, ModelObject(iri, text(r, "kind"), optional_int(r, "rank"),
                                                   optional_node(r, "frame")))
+    pose = wm.plant_pose(plant)
+    rows = [*wm.select("select_model_connections", default_graph=graphs[:1]),
+            *([pose] if pose is not None else [])]
     connections = [
         Connection(node(r, "connection"), node(r, "source"), node(r, "target"), node(r, "frame"),
                    {k: real(r, k) for k in _VALUES if k in r})
-        for r in wm.select("select_model_connections", default_graph=graphs)]
+        for r in rows]
     return list(objects.values()), connections
 
 
