@@ -37,7 +37,7 @@ HG = Namespace(
     Skill Capability RegionScan TargetedLook capability executorName parameter
     SkillExecution executes partOfTask forHypothesis forObject event Viewpoint hasViewpoint
     reached sequence LookedRegion lookedAt foundEmpty Camera TrussDetection tomatoCount
-    reobserves supersedes imageFile viewpointSet confirms
+    reobserves supersedes imageFile viewpointSet aimedAtDetection
     Task concerns Hypothesis HypothesisFamily inFamily Association detection object Outlier
     Prediction Refutation refutes evidence Conclusion confirms anchoredAt
     Decision ruleFile derivedAtom query status
@@ -95,6 +95,7 @@ SKILLS_GRAPH = NamedNode(_GRAPH + "skills")
 HYPOTHESIS_INDEX_GRAPH = NamedNode(_GRAPH + "hypotheses")
 GROUND_TRUTH_GRAPH = NamedNode(_GRAPH + "ground-truth")   # simulation only; never read by reasoning
 PLANTS_GRAPH = NamedNode(_GRAPH + "plants")   # each plant's hg:model link(s) to its model graph
+OLD_PRIOR_BASE = _GRAPH + "prior/"   # + plant: a model in the layout before model graphs; not read
 
 
 def plant_base(plant: str) -> str:

@@ -38,6 +38,7 @@ from reasoner.store import Backend, Row
 from reasoner.validation import parse_turtle, require_valid_plant
 from reasoner.vocabulary import (
     HG,
+    OLD_PRIOR_BASE,
     ONTOLOGY_GRAPH,
     PLANTS_GRAPH,
     RDF_TYPE,
@@ -320,12 +321,26 @@ class PriorGraphs(Session):
         if plant not in self._priors:
             models = self.plant_models(plant)
             if not models:
-                known = ", ".join(self.plants()) or "none"
-                raise InputError(f"unknown plant {plant!r} (loaded plants: {known})")
+                raise self._unknown_plant(plant)
             if len(models) > 1:
                 raise _two_models(plant, models)
             self._priors[plant] = models[0].graph
         return self._priors[plant]
+
+    def _unknown_plant(self, plant: str) -> InputError:
+        """Why ``plant`` has no model: not loaded, or stored in the layout before model graphs
+        (one graph per plant, ``OLD_PRIOR_BASE`` + name), which this version does not read."""
+        rows = self.select("select_old_priors", {"prefix": Literal(OLD_PRIOR_BASE)})
+        old = {local_name(node(r, "graph")): node(r, "graph") for r in rows}
+        if plant in old:
+            return InputError(
+                f"plant {plant!r} is stored in the layout of an earlier version (graph "
+                f"<{old[plant].value}>), which this version does not read: load its model again "
+                f"(hypograph load MODEL.ttl --plant {plant})")
+        known = ", ".join(self.plants()) or "none"
+        earlier = (f"; in the layout of an earlier version, which this version does not read: "
+                   f"{', '.join(sorted(old))} (load their models again)") if old else ""
+        return InputError(f"unknown plant {plant!r} (loaded plants: {known}){earlier}")
 
     def plants(self) -> list[str]:
         """The names of the plants whose prior knowledge is loaded."""
