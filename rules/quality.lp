@@ -3,7 +3,9 @@
 % A truss detection carries its quality: the tomatoes it was clustered from, against the tomatoes
 % the model says a truss carries. A cluster of fewer is a truss seen only in part (a leaf or a
 % neighbour hides the rest, or it lies at the edge of the images), and its centre is off towards
-% the part that was seen. With the information-gain planner, a required truss that a hypothesis
+% the part that was seen. One tomato short (hidden_slack) is still a whole truss: from any one
+% side a tomato may hide behind the others. (Measured on the shipped situations: with no slack,
+% the confirming looks cost a quarter more viewpoints for one false conclusion fewer in 260 tests.) With the information-gain planner, a required truss that a hypothesis
 % matches only to such a weak detection is not yet localised: the task is not done with it, and a
 % look that confirms it is a test like any other (test_selection.lp). Once a look was aimed at it
 % again (whatever it saw) the detection counts as checked: a better cluster there supersedes it
@@ -26,12 +28,14 @@
 %
 % Output
 %   weak(D)                   a possible hypothesis matches D to a truss that carries more
-%                             tomatoes than D holds.
+%                             tomatoes than D holds, by more than hidden_slack.
 %   checked(D)                weak D was looked at again: a later look was aimed within the radius
 %                             of it, or D itself came from a look that confirmed another (the
 %                             look that found D does not count: from the other side, or closer,
 %                             the truss may show whole).
 %   unconfirmed(H, T)         H localises required truss T only by a weak, unchecked detection.
+
+#const hidden_slack = 1.   % tomatoes of a whole truss that one view may not see: hidden behind others
 
 #defined planner/1.
 #defined assoc/3.
@@ -47,7 +51,8 @@
 #defined confirm_look/1.
 
 weak(D) :-
-    planner(infogain), assoc(H, D, T), possible(H), tomatoes(D, N), tomato_min(T, M), N < M.
+    planner(infogain), assoc(H, D, T), possible(H), tomatoes(D, N), tomato_min(T, M),
+    N < M - hidden_slack.
 checked(D) :-
     weak(D), detection_z(D, Z), looked(G, Lo, Hi), reobserve_radius(R), Lo - R <= Z, Z <= Hi + R,
     region_of(G, E), not found_in(D, E).

@@ -201,7 +201,7 @@ def execution_quads(
     if record.views is not None:
         q.append(Quad(execution, HG.viewpointSet, Literal(record.views), g))
     if record.confirms is not None:
-        q.append(Quad(execution, HG.confirms, record.confirms, g))
+        q.append(Quad(execution, HG.aimedAtDetection, record.confirms, g))
     for i, v in enumerate(record.viewpoints):
         vp = NamedNode(f"{execution.value}/viewpoint/{i}")
         q += [

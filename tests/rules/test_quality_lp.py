@@ -13,21 +13,23 @@ SHOWN = ("weak", "checked", "unconfirmed")
 
 CASES = [
     pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 6).", "", id="as-many-as-a-truss-carries"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5).", "weak(d2) unconfirmed(h1,t2)",
-                 id="fewer-tomatoes-than-the-model-says-is-weak"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 600, 700). "
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5).", "",
+                 id="one-short-is-a-tomato-hidden-behind-the-others"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4).", "weak(d2) unconfirmed(h1,t2)",
+                 id="two-short-of-what-the-model-says-is-weak"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4). looked(r1, 600, 700). "
                  "region_of(r1, look2).",
                  "weak(d2) checked(d2)", id="a-later-look-aimed-at-it-checked-it"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 600, 700). "
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4). looked(r1, 600, 700). "
                  "region_of(r1, look1).",
                  "weak(d2) unconfirmed(h1,t2)", id="the-look-that-found-it-does-not-check-it"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 711, 800). "
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4). looked(r1, 711, 800). "
                  "region_of(r1, look2).",
                  "weak(d2) unconfirmed(h1,t2)", id="a-look-beyond-the-radius-did-not"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). looked(r1, 500, 590). "
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4). looked(r1, 500, 590). "
                  "region_of(r1, look2).",
                  "weak(d2) checked(d2)", id="a-look-within-the-radius-below-did"),
-    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 5). confirm_look(look1).",
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4). confirm_look(look1).",
                  "weak(d2) checked(d2)", id="what-a-confirming-look-found-stands-as-it-is"),
     pytest.param(BASE.replace("planner(infogain)", "planner(paper)")
                  + "tomatoes(d1, 8). tomatoes(d2, 2).", "", id="the-paper-planner-takes-it-as-it-is"),
@@ -47,7 +49,7 @@ def test_a_conclusion_with_an_unconfirmed_weak_detection_is_not_done() -> None:
     plant = ("skill(look). capability(look, targeted_look). truss(t1, 1). truss(t2, 2). "
              "executed(scan). skill(scan). capability(scan, region_scan). detected(d1). "
              "detected(d2). current(f1). used(f1, d1). used(f1, d2). hypothesis(h1, f1). ")
-    facts = BASE.replace("possible(h1). ", "") + plant + "tomatoes(d1, 8). tomatoes(d2, 5). "
+    facts = BASE.replace("possible(h1). ", "") + plant + "tomatoes(d1, 8). tomatoes(d2, 4). "
     weak = answers(run("decide", None, facts + "confirm_option(d2, arc, 500)."),
                    "done", "confirm", "continue")
     assert weak == {answer("confirm(look,d2,t2,h1) continue")}
