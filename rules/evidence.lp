@@ -22,7 +22,7 @@
 %                             that a leaf hiding a truss from one side cannot fake it - by a look
 %                             all around (E a region), or by one-sided looks from two sides
 %                             (E = both(E1, E2), where both saw nothing).
-%   region(E, Lo, Hi)         a region some look covered (looked, empty or evident).
+%   region(E, Lo, Hi)         a region some look covered (looked, or seen empty as evidence).
 %   inside(X, E)              the range of X lies inside region E: its largest lower bound
 %                             reaches E's bottom and its smallest upper bound stays within E's top,
 %                             i.e. some lower bound reaches and some upper bound stays within.
@@ -47,7 +47,6 @@ both_hi(E1, E2, Hi2) :- sides(E1, E2), empty(E1, _, Hi1), empty(E2, _, Hi2), Hi2
 evident(both(E1, E2), L, U) :- both_lo(E1, E2, L), both_hi(E1, E2, U), L <= U.
 
 region(E, Lo, Hi) :- looked(E, Lo, Hi).
-region(E, Lo, Hi) :- empty(E, Lo, Hi).
 region(E, Lo, Hi) :- evident(E, Lo, Hi).
 
 lo_inside(X, E) :- range_lo(X, V), region(E, Lo, _), V >= Lo.

@@ -96,7 +96,7 @@ sees(C, H2) :- sees(C, H2, _).
 open(N) :- infogain, N = #count{ H : possible(H) }.
 in_table :- open(N), lg(N, _).
 split(C, K) :- candidate(C), C = (_, _, _, _), K = #count{ H : sees(C, H) }.
-locates(C, M) :- candidate(C), C = (_, _, _, _), M = #count{ H, T : sees(C, H, T), required(T) }.
+locates(C, M) :- candidate(C), M = #count{ H, T : sees(C, H, T), required(T) }.
 gain(C, N * LN - K * LK - (N - K) * LR + 100 * M) :-
     split(C, K), locates(C, M), open(N), lg(N, LN), lg(K, LK), lg(N - K, LR).
 % a confirmation sees the truss under every hypothesis that matches D: one location bit each

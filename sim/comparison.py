@@ -106,12 +106,16 @@ def _plot(path: Path, by_planner: Mapping[str, Sequence[Row]]) -> None:
         for r in rows:
             where.setdefault(r.situation, []).append((r.viewpoints_mean, r.recall_ab))
     for situation, points in where.items():
-        # the same situation under each planner, joined, and named at the first planner's point
-        ax.plot([p[0] for p in points], [p[1] for p in points], color="#cccccc", lw=1, zorder=1)
-        ax.annotate(situation, points[0], textcoords="offset points", xytext=(4, 4), fontsize=8)
+        # an arrow from the first planner's point to each other's, named at the first
+        for point in points[1:]:
+            ax.annotate("", point, points[0], zorder=1,
+                        arrowprops={"arrowstyle": "->", "color": "#999999", "lw": 0.8,
+                                    "shrinkA": 4, "shrinkB": 5})
+        ax.annotate(situation, points[0], textcoords="offset points", xytext=(5, -3), fontsize=8)
     ax.set_xlabel("viewpoints per episode (mean)")
     ax.set_ylabel("recall, Skills A and B (%)")
-    ax.set_title("Recall against viewpoints, per situation and planner", fontsize=10)
+    ax.set_title("Recall against viewpoints, per situation: from the first planner to the others",
+                 fontsize=10)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
     fig.savefig(path, dpi=120)

@@ -36,6 +36,32 @@ CASES = [
         id="only-where-both-sides-saw-nothing-counts",
     ),
     pytest.param(
+        # the second side (by azimuth) bounds the evidence from below and from above
+        TWO + LEFT.replace("262, 318", "250, 330") + RIGHT.replace("250, 330", "270, 310"),
+        "refuted(h2,r1,truss1) possible(h1) concluded(h1) looked_at(h2,truss1) "
+        "looked_from(h2,truss1,side(-50)) looked_from(h2,truss1,side(50))",
+        id="the-second-side-bounds-the-evidence",
+    ),
+    pytest.param(
+        # seen empty from both sides only from 262 on: a prediction from 255 is not refuted,
+        # whichever side saw less
+        TWO.replace("280, 305", "255, 305") + LEFT + RIGHT,
+        "possible(h1) possible(h2)",
+        id="the-evidence-starts-where-the-narrower-side-starts",
+    ),
+    pytest.param(
+        TWO.replace("280, 305", "280, 325") + LEFT.replace("262, 318", "250, 330")
+        + RIGHT.replace("250, 330", "262, 318"),
+        "possible(h1) possible(h2)",
+        id="and-ends-where-the-narrower-side-ends",
+    ),
+    pytest.param(
+        # the same, the narrower side being the first by azimuth
+        TWO.replace("280, 305", "280, 325") + LEFT + RIGHT,
+        "possible(h1) possible(h2)",
+        id="whichever-side-it-is",
+    ),
+    pytest.param(
         TWO + LEFT + LEFT.replace("l0", "m0").replace("l1", "m1"),
         "possible(h1) possible(h2) looked_from(h2,truss1,side(-50))",
         id="the-same-side-twice-is-still-one-side",

@@ -26,6 +26,9 @@ CASES = [
     pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4). looked(r1, 711, 800). "
                  "region_of(r1, look2).",
                  "weak(d2) unconfirmed(h1,t2)", id="a-look-beyond-the-radius-did-not"),
+    pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4). looked(r1, 480, 589). "
+                 "region_of(r1, look2).",
+                 "weak(d2) unconfirmed(h1,t2)", id="a-look-ending-beyond-the-radius-below-did-not"),
     pytest.param(BASE + "tomatoes(d1, 8). tomatoes(d2, 4). looked(r1, 500, 590). "
                  "region_of(r1, look2).",
                  "weak(d2) checked(d2)", id="a-look-within-the-radius-below-did"),
