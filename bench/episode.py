@@ -1,10 +1,11 @@
 """Wall time of one simulated episode per situation, and where it goes.
 
 Runs episodes of the shipped scenarios with ``sim.run.run_episode`` as a worker of
-``hypograph experiment`` runs them: one rig for all episodes, reloaded with each plant, and each
-plant model validated once (:mod:`sim.worker`); ``--fresh`` builds everything per episode, as a
-single ``hypograph run`` does. Each episode's wall time is split into setup (scenario, world
-model with the ontology, plant model: loaded and validated, or remembered), rig (connecting to
+``hypograph experiment`` runs them: one rig for all episodes, reloaded with each plant
+(:mod:`sim.worker`), and each plant model validated once (:mod:`reasoner.validation` remembers
+it by content, in any process); ``--fresh`` builds a new rig per episode, as a single
+``hypograph run`` does. Each episode's wall time is split into setup (scenario, world model
+with the ontology, plant model: loaded and validated, or remembered), rig (connecting to
 pybullet and loading the arm, or reloading the plant), simulation (moving the arm by IK and
 rendering RGB-D images), perception (tomato detection, tracking, clustering), world-model
 queries, rules (clingo decisions) and association (facts, solving, writing the hypotheses);
@@ -114,7 +115,7 @@ def main() -> int:
     parser.add_argument("--episodes", type=int, default=3, help="episodes per situation")
     parser.add_argument("--width", type=int, default=320, help="image width (height = 3/4)")
     parser.add_argument("--fresh", action="store_true",
-                        help="build the rig and validate the plant model for every episode")
+                        help="a new rig for every episode, as a single run builds")
     parser.add_argument("--quick", action="store_true", help="1 episode of 2 situations")
     args = parser.parse_args()
     scenarios = shipped_scenarios()
@@ -124,7 +125,7 @@ def main() -> int:
         episodes = 1
     if not args.fresh:
         worker.start()
-    mode = "everything new per episode" if args.fresh else "a worker's rig and plant models reused"
+    mode = "a new rig per episode" if args.fresh else "a worker's rig and plant models reused"
     print(f"{episodes} episode(s) per situation, {args.width}×{args.width * 3 // 4} images, "
           f"{mode}\n")
     walls = episode_table(scenarios, episodes, args.width)
