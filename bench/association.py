@@ -2,9 +2,9 @@
 
 What it measures (the performance targets):
 
-* For (trusses, detections) = (3,2), (3,4), (4,6), (6,8), (10,12), (20,24) one world model holds
-  one plant posed at (0.95, 0) in the robot frame, one task and one scan execution with the
-  case's detections. The 3- and 4-truss cases use the shipped ``three_truss`` and ``four_truss``
+* For (trusses, detections) = (3,2), (3,4), (4,6), (6,8), (10,12), (20,24), (50,60) one world
+  model holds one plant posed at (0.95, 0) in the robot frame, one task and one scan execution
+  with the case's detections. The 3- and 4-truss cases use the shipped ``three_truss`` and ``four_truss``
   models; larger plants get a generated model (same layout as ``ontology/plants/three_truss.ttl``:
   rank, partOf, physicallyConnectedTo stem, an OnStem connection with zMin/zMax/radialMin/
   radialMax, an Above connection to the previous truss with the spacing 0.18-0.28 m, a leaf
@@ -18,8 +18,8 @@ What it measures (the performance targets):
   be that truss: two optimal matchings), and a stray detection on the stem halfway between two
   trusses. (3,2) is the ambiguous scene of the query-machine tests: the top truss is hidden
   (occluded: fewer on-stem detections than trusses) and the two visible ones fit both
-  (truss1, truss2) and (truss2, truss3). In (10,12) and (20,24) one truss in the middle of the
-  chain is hidden too.
+  (truss1, truss2) and (truss2, truss3). In (10,12), (20,24) and (50,60) one truss in the middle
+  of the chain is hidden too.
 * Timed: ``Associator.associate(task)`` end to end (facts from the world model, association.lp,
   prediction.lp, writing the family), after a few warm-up calls, with the garbage collector
   paused during each call. Every repetition associates the same detections of the same task
@@ -34,7 +34,7 @@ What it measures (the performance targets):
   rest; a separate pass that wraps those calls, so the main timing carries no instrumentation).
 
 Targets (PASS/FAIL lines at the end): ≤ 5 ms median for 4 trusses / 6 detections, ≤ 50 ms for
-20 trusses / 24 detections.
+20 trusses / 24 detections, ≤ 200 ms for 50 trusses / 60 detections.
 
 Run from the repository root::
 

@@ -98,7 +98,8 @@ below(T1, T2, -Tol) :- truss(T1, R1), truss(T2, R2), R1 < R2, not linked(T1, T2)
 % comparisons in a bucket. (Z / W truncates, which keeps the buckets in height order.)
 #const bucket = 64.
 at(D, T, Z, Z / bucket) :- cand(D, T), detection(D, Z, _).
-buckets(T, Lo, Hi) :- cand(_, T), Lo = #min { B : at(_, T, _, B) }, Hi = #max { B : at(_, T, _, B) }.
+buckets(T, Lo, Hi) :- cand(_, T),
+    Lo = #min { B : at(_, T, _, B) }, Hi = #max { B : at(_, T, _, B) }.
 from(T, B) :- assign(D, T), at(D, T, _, B).          % T's detection lies in bucket B or higher
 from(T, B) :- from(T, B + 1), buckets(T, Lo, _), B >= Lo.
 upto(T, B) :- assign(D, T), at(D, T, _, B).          % ... in bucket B or lower

@@ -116,7 +116,7 @@ class Frames(PriorGraphs):
         return self._chains[key]
 
     def plant_pose(self, plant: str) -> Row | None:
-        """The current pose of ``plant`` (a row of ``select_plant_pose``), or None if it has none."""
+        """The current pose of ``plant`` (a row of ``select_plant_pose``); None before the first."""
         rows = self.select("select_plant_pose", {"plant": plant_iri(plant)},
                            default_graph=[localisation_graph(plant)])
         return rows[0] if rows else None

@@ -78,9 +78,10 @@ def test_a_later_pose_is_current_whatever_its_iri() -> None:
     wm = WorldModel()
     plant = wm.load_plant("three_truss")
     frame = _frame(plant)
-    wm.insert(pose_quads(plant, frame, [1.0, 0.0, 0.0], 0.0, at=_at("2026-01-01T12:00:00.001+00:00"),
+    later, earlier = _at("2026-01-01T12:00:00.001+00:00"), _at("2026-01-01T12:00:00.000+00:00")
+    wm.insert(pose_quads(plant, frame, [1.0, 0.0, 0.0], 0.0, at=later,
                          pose=ox.NamedNode(f"{plant_base(plant)}pose/a")))
-    wm.insert(pose_quads(plant, frame, [2.0, 0.0, 0.0], 0.0, at=_at("2026-01-01T12:00:00.000+00:00"),
+    wm.insert(pose_quads(plant, frame, [2.0, 0.0, 0.0], 0.0, at=earlier,
                          pose=ox.NamedNode(f"{plant_base(plant)}pose/b")))
     assert _origin(wm, plant) == (1.0, 0.0)
 

@@ -302,7 +302,8 @@ def _random_case(seed: int) -> str:
     bounds = [0]
     for rank in range(1, n + 1):
         lo = low + (rank - 1) * rng.randint(100, 250)
-        text.append(f"truss(t{rank}, {rank}). abs_range(t{rank}, {lo}, {lo + rng.randint(50, 600)}).")
+        hi = lo + rng.randint(50, 600)
+        text.append(f"truss(t{rank}, {rank}). abs_range(t{rank}, {lo}, {hi}).")
         if rank > 1 and rng.random() < 0.8:  # now and then a truss without a spacing below it
             s_lo = rng.randint(60, 250)
             s_hi = s_lo + rng.randint(0, 120)
