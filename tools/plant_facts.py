@@ -18,10 +18,9 @@ import argparse
 import sys
 from pathlib import Path
 
-import clingo
-
 from reasoner.association import Associator
 from reasoner.resources import plant_models
+from reasoner.rule_engine import Fact, constant, fact, value
 from reasoner.vocabulary import local_name
 from reasoner.world_model import WorldModel
 
@@ -29,10 +28,10 @@ ROOT = Path(__file__).resolve().parent.parent
 FIXTURES = ROOT / "tests" / "rules" / "data"
 
 
-def _short(symbol: clingo.Symbol, base: str) -> clingo.Symbol:
+def _short(symbol: Fact, base: str) -> Fact:
     """An IRI under the plant's base as a constant of its local name; anything else unchanged."""
-    if symbol.type == clingo.SymbolType.String and symbol.string.startswith(base):
-        return clingo.Function(local_name(symbol.string))
+    if str(symbol).startswith('"' + base):
+        return constant(local_name(str(value(symbol))))
     return symbol
 
 
@@ -46,7 +45,7 @@ def fixture_text(model: str) -> str:
     lines = [f"% The plant of {source.relative_to(ROOT).as_posix()} as the association sees it (mm),",
              "% written by tools/plant_facts.py: edit the model and run it, never this file."]
     for symbol in facts:
-        short = clingo.Function(symbol.name, [_short(a, base) for a in symbol.arguments])
+        short = fact(symbol.name, *(_short(a, base) for a in symbol.arguments))
         lines.append(f"{short}.")
     return "\n".join(lines) + "\n"
 
