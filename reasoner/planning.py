@@ -72,10 +72,8 @@ def look_option_facts(
             named[option.name] = option
             (lo, _), (hi, _) = wm.stem_coordinates(
                 plant, [(*request.stem_axis, option.found[0]), (*request.stem_axis, option.found[1])])
-            path = ([] if camera is None else [camera]) + list(option.positions)
-            seconds = cost_seconds(travel(path), len(option.positions))
             facts.append(fact("look_option", hypothesis.value, truss.value, view_set_term(option.name),
-                              round(lo * 1000), round(hi * 1000), max(1, round(seconds * 100))))
+                              round(lo * 1000), round(hi * 1000), _centiseconds(camera, option)))
     return facts, named
 
 
@@ -93,11 +91,16 @@ def confirm_option_facts(
         request = confirm_request(wm, plant, skill, truss, detection, height)
         for option in options(request):
             named[option.name] = option
-            path = ([] if camera is None else [camera]) + list(option.positions)
-            seconds = cost_seconds(travel(path), len(option.positions))
             facts.append(fact("confirm_option", detection.value, view_set_term(option.name),
-                              max(1, round(seconds * 100))))
+                              _centiseconds(camera, option)))
     return facts, named
+
+
+def _centiseconds(camera: Vec3 | None, option: LookOption) -> int:
+    """The cost of ``option`` from ``camera`` (None: from its first viewpoint), in centiseconds,
+    at least 1 (the rules compare costs by cross-multiplying)."""
+    path = ([] if camera is None else [camera]) + list(option.positions)
+    return max(1, round(cost_seconds(travel(path), len(option.positions)) * 100))
 
 
 def view_set_term(name: str) -> Fact:
