@@ -148,7 +148,9 @@ class RigSkills:
     def perception(self, request: SkillRequest) -> TrussPerception:
         """Perception configured from the plant model: tomatoes of the model's size (a blob
         within 30 % of its radius range), joined into one truss when closer than its tomato
-        spacing; a cluster clearly beyond the tomatoes a truss carries is split."""
+        spacing; a cluster clearly beyond the tomatoes a truss carries is split; and, for a scan
+        over the model's truss windows, one of fewer than half the fewest it carries is left
+        out."""
         shape = request.shape
         options: dict[str, Any] = {}
         if shape.tomato_radius is not None:
@@ -160,6 +162,10 @@ class RigSkills:
         if shape.tomatoes is not None and self.split_merged:
             fewest, most = shape.tomatoes
             options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2}
+        if shape.tomatoes is not None and request.bands is not None:
+            # the knowledge-driven scan: a cluster of fewer than half the tomatoes a truss
+            # carries is a fragment at the edge of a view, not a truss to match
+            options["min_tomatoes"] = max(2, math.ceil(shape.tomatoes[0] / 2))
         return TrussPerception(**options)
 
     def scan_config(self, request: SkillRequest) -> ScanConfig:

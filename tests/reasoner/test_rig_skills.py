@@ -72,3 +72,25 @@ def test_a_scan_plans_its_viewpoints_with_the_model_s_near_side() -> None:
             RigSkills(_OutOfReach()).scan_config(request))
         assert len(record.viewpoints) == len(planned)
     assert counts[str(DATA / "cherry_truss.ttl")] > counts["three_truss"]
+
+
+def test_the_knowledge_driven_scan_covers_the_truss_windows_and_drops_fragments() -> None:
+    # three_truss: windows 0.30-0.45, 0.48-0.72, 0.66-0.98 m; the leaf deck up to 1.10 m; trusses
+    # of 6-10 tomatoes of up to 3.5 cm radius
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    skill = {s.capability: s for s in wm.skills()}["RegionScan"]
+    rig = RigSkills(_OutOfReach())
+    region, windows = scan_request(wm, plant, skill), scan_request(wm, plant, skill, windows=True)
+    assert region.bands is None
+    assert windows.bands is not None
+    assert [b for band in windows.bands for b in band] == pytest.approx(
+        [0.30, 0.45, 0.48, 0.72, 0.66, 0.98])
+    views = {name: len(ScanSkill(rig.perception(r)).plan(rig.scan_config(r)))
+             for name, r in (("region", region), ("windows", windows))}
+    assert views == {"region": 4, "windows": 3}
+    assert rig.scan_config(windows).margin == pytest.approx(0.035)
+    # a cluster of fewer than half of a truss's 6 tomatoes is a fragment, in that scan only
+    assert rig.perception(windows).min_tomatoes == 3
+    assert rig.perception(region).min_tomatoes == 2
