@@ -10,7 +10,7 @@ from a scenario by :meth:`sim.scenario_spec.Scenario.episode`; this module impor
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -41,6 +41,8 @@ class TrussInstance:
         azimuth: side of the stem it hangs on (rad, 0 towards the robot), None if placed by
             position.
         tomatoes: its tomatoes.
+        plant: the neighbouring plant it hangs on, in a row (``model`` is then that plant's
+            truss name, and this truss is an extra one for the plant being worked on).
     """
 
     model: str | None
@@ -48,6 +50,12 @@ class TrussInstance:
     height: float
     azimuth: float | None
     tomatoes: tuple[Tomato, ...]
+    plant: str | None = None
+
+    def shifted(self, dx: float, dy: float) -> TrussInstance:
+        """The same truss moved by (``dx``, ``dy``) in the horizontal plane."""
+        return replace(self, center=_shift(self.center, dx, dy), tomatoes=tuple(
+            replace(t, center=_shift(t.center, dx, dy)) for t in self.tomatoes))
 
 
 @dataclass(frozen=True)
@@ -68,6 +76,16 @@ class LeafInstance:
 
 
 @dataclass(frozen=True)
+class StemInstance:
+    """The stem of a neighbouring plant in a row: base (x, y) at z = 0, height, radius."""
+
+    plant: str
+    position: tuple[float, float]
+    height: float
+    radius: float
+
+
+@dataclass(frozen=True)
 class Episode:
     """A sampled episode: the plant as the simulator builds it.
 
@@ -81,6 +99,8 @@ class Episode:
         stem_radius: radius of the stem (m).
         trusses: every truss, model trusses first in file order.
         leaves: every leaf.
+        neighbours: in a row, the stems of the neighbouring plants in the scene (their trusses
+            are among ``trusses`` with their ``plant`` set, their leaves among ``leaves``).
     """
 
     scenario: str
@@ -92,10 +112,23 @@ class Episode:
     trusses: tuple[TrussInstance, ...]
     leaves: tuple[LeafInstance, ...]
     stem_radius: float = 0.012
+    neighbours: tuple[StemInstance, ...] = ()
 
     def ground_truth(self) -> list[tuple[str | None, Vec3]]:
-        """``(model truss name or None, centre)`` of every truss, for scoring."""
-        return [(t.model, t.center) for t in self.trusses]
+        """``(model truss name or None, centre)`` of every truss, for scoring: a neighbouring
+        plant's truss is None (an extra truss for this plant's model)."""
+        return [(None if t.plant is not None else t.model, t.center) for t in self.trusses]
+
+    def shifted(self, dx: float, dy: float) -> Episode:
+        """The same plant (and neighbours) moved by (``dx``, ``dy``): a change of frame."""
+        x, y = self.stem_position
+        return replace(
+            self, stem_position=(x + dx, y + dy),
+            trusses=tuple(t.shifted(dx, dy) for t in self.trusses),
+            leaves=tuple(replace(leaf, center=_shift(leaf.center, dx, dy))
+                         for leaf in self.leaves),
+            neighbours=tuple(replace(n, position=(n.position[0] + dx, n.position[1] + dy))
+                             for n in self.neighbours))
 
     def truss(self, model: str) -> TrussInstance:
         """The truss realising model truss ``model``.
@@ -107,6 +140,10 @@ class Episode:
             if truss.model == model:
                 return truss
         raise KeyError(model)
+
+
+def _shift(point: Vec3, dx: float, dy: float) -> Vec3:
+    return (point[0] + dx, point[1] + dy, point[2])
 
 
 def stem_truss_center(

@@ -29,7 +29,7 @@ from skills.types import Vec3
 
 def ground_truth_quads(
     task: NamedNode, plant: str, episode: tuple[str, int, int],
-    trusses: Sequence[tuple[str | None, Vec3]],
+    trusses: Sequence[tuple[str | None, Vec3]], *, plants: Sequence[str | None] = (),
 ) -> list[Quad]:
     """The real truss centres of ``plant`` (robot frame) during ``task``, as connections from
     the robot frame, and the episode the task ran.
@@ -40,6 +40,8 @@ def ground_truth_quads(
         episode: ``(scenario name, episode index, seed)``.
         trusses: ``(model truss name or None for an extra truss, centre)`` of every truss, as
             :meth:`sim.episode.Episode.ground_truth` gives them.
+        plants: in a row, per truss the neighbouring plant it hangs on (None: ``plant``); its
+            name then names that plant's model truss.
     """
     g = GROUND_TRUTH_GRAPH
     scenario, index, seed = episode
@@ -52,6 +54,7 @@ def ground_truth_quads(
               Quad(node, HG.x, Literal(float(xyz[0])), g),
               Quad(node, HG.y, Literal(float(xyz[1])), g),
               Quad(node, HG.z, Literal(float(xyz[2])), g)]
+        owner = plants[i] if i < len(plants) else None
         if name is not None:
-            q.append(Quad(node, HG.target, NamedNode(plant_base(plant) + name), g))
+            q.append(Quad(node, HG.target, NamedNode(plant_base(owner or plant) + name), g))
     return q

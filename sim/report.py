@@ -22,7 +22,7 @@ from reasoner.output import write_whole
 from reasoner.report import Report, find_task, format_body, task_report
 from reasoner.report_page import check_page, page, stored_frames
 from reasoner.store import Row
-from reasoner.vocabulary import GROUND_TRUTH_GRAPH, local_name
+from reasoner.vocabulary import GROUND_TRUTH_GRAPH, local_name, plant_base
 from reasoner.world_model import WorldModel, open_world_model
 from sim.scoring import DetectionScore, outcome, score_detections
 from skills.types import Vec3
@@ -42,11 +42,12 @@ def _text(row: Row, key: str) -> str:
     return value.value
 
 
-def stored_truth(wm: WorldModel, task: NamedNode
+def stored_truth(wm: WorldModel, task: NamedNode, plant: str | None = None
                  ) -> tuple[tuple[str, int, int], list[tuple[str | None, Vec3]]] | None:
     """The episode ``task`` ran (scenario, index, seed) and its ground truth (model truss name or
     None, centre in the robot frame), as the simulator stored them; None for a task that did
-    not run in the simulator."""
+    not run in the simulator. With ``plant`` (the task's), a truss of another plant (a
+    neighbour in a row) is None, like an extra truss."""
     _, rows = wm.run_query(_query("select_ground_truth"), {"task": task},
                            default_graph=[GROUND_TRUTH_GRAPH])
     if not rows:
@@ -58,6 +59,9 @@ def stored_truth(wm: WorldModel, task: NamedNode
         if "truth" not in r:
             continue
         truss = local_name(_text(r, "truss")) if "truss" in r else None
+        if plant is not None and "truss" in r and not _text(r, "truss").startswith(
+                plant_base(plant)):
+            truss = None
         truth.append((truss, (float(_text(r, "x")), float(_text(r, "y")), float(_text(r, "z")))))
     return episode, truth
 
@@ -66,7 +70,7 @@ def build_report(wm: WorldModel, task: NamedNode) -> Report:
     """The report of a finished task, from the world model, and scored against the ground
     truth the simulator stored for it (no scenario, episode or evaluation if there is none)."""
     report = task_report(wm, task)
-    stored = stored_truth(wm, task)
+    stored = stored_truth(wm, task, report["plant"])
     if stored is None:
         return report
     (scenario, index, seed), truth = stored

@@ -28,15 +28,17 @@ class PlantBodies:
         stem: the stem pole.
         trusses: per truss of the episode (same order), the ids of its tomatoes.
         leaves: per leaf of the episode, its plate.
+        neighbours: in a row, the stems of the neighbouring plants.
     """
 
     stem: int
     trusses: tuple[tuple[int, ...], ...]
     leaves: tuple[int, ...]
+    neighbours: tuple[int, ...] = ()
 
     def all(self) -> list[int]:
         """Every body id of the plant."""
-        return [self.stem, *(b for t in self.trusses for b in t), *self.leaves]
+        return [self.stem, *(b for t in self.trusses for b in t), *self.leaves, *self.neighbours]
 
     def truss_of(self, body: int) -> int | None:
         """Index of the truss a tomato body belongs to, or None."""
@@ -57,14 +59,9 @@ def build_surroundings(client: int, pedestal_height: float) -> list[int]:
 
 
 def build_plant(client: int, episode: Episode) -> PlantBodies:
-    """Create the stem, the trusses' tomatoes and the leaves of ``episode``."""
-    x, y = episode.stem_position
-    stem_shape = p.createVisualShape(p.GEOM_CYLINDER, radius=episode.stem_radius,
-                                     length=episode.stem_height, rgbaColor=STEM_COLOR,
-                                     physicsClientId=client)
-    stem = p.createMultiBody(baseMass=0, baseVisualShapeIndex=stem_shape,
-                             basePosition=[x, y, episode.stem_height / 2],
-                             physicsClientId=client)
+    """Create the stem, the trusses' tomatoes and the leaves of ``episode`` (and, in a row, the
+    stems of the neighbouring plants)."""
+    stem = _stem(client, episode.stem_position, episode.stem_height, episode.stem_radius)
     trusses = []
     for truss in episode.trusses:
         ids = []
@@ -76,13 +73,23 @@ def build_plant(client: int, episode: Episode) -> PlantBodies:
                                          physicsClientId=client))
         trusses.append(tuple(ids))
     leaves = tuple(_leaf(client, leaf) for leaf in episode.leaves)
-    return PlantBodies(stem=stem, trusses=tuple(trusses), leaves=leaves)
+    neighbours = tuple(_stem(client, n.position, n.height, n.radius) for n in episode.neighbours)
+    return PlantBodies(stem=stem, trusses=tuple(trusses), leaves=leaves, neighbours=neighbours)
 
 
 def remove_plant(client: int, bodies: PlantBodies) -> None:
     """Remove a plant built by :func:`build_plant`."""
     for body in bodies.all():
         p.removeBody(body, physicsClientId=client)
+
+
+def _stem(client: int, position: tuple[float, float], height: float, radius: float) -> int:
+    shape = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=height,
+                                rgbaColor=STEM_COLOR, physicsClientId=client)
+    body: int = p.createMultiBody(baseMass=0, baseVisualShapeIndex=shape,
+                                  basePosition=[position[0], position[1], height / 2],
+                                  physicsClientId=client)
+    return body
 
 
 def _leaf(client: int, leaf: LeafInstance) -> int:
