@@ -9,7 +9,8 @@
 % cluster off its truss) stands for no truss, and a detection near it is one of its own.
 %
 % A look aimed at confirming a weak detection K (one with fewer tomatoes than the model's trusses
-% carry: quality.lp) that sees a bigger cluster near K has seen the truss better: that detection
+% carry: quality.lp) that sees a cluster as big or bigger near K has seen the truss better (the
+% look is centred on K, from other viewpoints than found it): that detection
 % supersedes K, which is then left out of the matching (and of the reports), never deleted.
 %
 %   clingo reobservation.lp FACTS.lp
@@ -28,7 +29,7 @@
 %                             size_share percent of the larger count.
 %   supersedes(D, K)          D is K seen better: of the new detections closer than
 %                             confirm_reach * R to a K being confirmed (a part of a truss has
-%                             its centre off the truss's) and with more tomatoes than K, the
+%                             its centre off the truss's) and with as many tomatoes as K or more, the
 %                             closest (ties: the first by name).
 %   reobserves(D, K)          D is K seen again: of the matched earlier detections closer than R
 %                             and of the same size, the closest (ties: the first by name); never
@@ -57,7 +58,7 @@ near(D, K, S) :-
 farther(D, K) :- near(D, K, S), near(D, K2, S2), (S2, K2) < (S, K).
 better(D, K, S) :-
     new(D, X1, Y1, Z1, N1), known(K, X2, Y2, Z2, N2), confirming(K), reobserve_radius(R),
-    S = (X1 - X2) ** 2 + (Y1 - Y2) ** 2 + (Z1 - Z2) ** 2, S < (confirm_reach * R) ** 2, N1 > N2.
+    S = (X1 - X2) ** 2 + (Y1 - Y2) ** 2 + (Z1 - Z2) ** 2, S < (confirm_reach * R) ** 2, N1 >= N2.
 not_best(D, K) :- better(D, K, S), better(D2, K, S2), (S2, D2) < (S, D).
 supersedes(D, K) :- better(D, K, _), not not_best(D, K).
 superseding(D) :- supersedes(D, _).

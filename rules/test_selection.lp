@@ -44,6 +44,9 @@
 %                             geometry, from Python: a look aimed at detection D from viewpoint
 %                             set V costs Cost centiseconds.
 %   weak(D), checked(D)       from quality.lp.
+%   found_in(D, E), region_of(R, E), view_set(R, V)
+%                             detection D was made by the look of execution E, whose region R
+%                             was seen from viewpoint set V: no confirming look from V again.
 %   looked_from(H, T, V)      from hypotheses.lp: a look from V already covered T of H (a look
 %                             from one side that saw nothing leaves the other side to try).
 %
@@ -74,6 +77,9 @@
 #defined capability/2.
 #defined assoc/3.
 #defined waiting/0.
+#defined found_in/2.
+#defined region_of/2.
+#defined view_set/2.
 
 infogain :- planner(infogain).
 
@@ -84,7 +90,9 @@ cost((S, H, T, V), K) :- candidate((S, H, T, V)), look_option(H, T, V, _, _, K).
 
 candidate((S, confirm(D), V)) :-
     infogain, skill(S), capability(S, targeted_look), weak(D), not checked(D), not waiting,
-    confirm_option(D, V, _).
+    confirm_option(D, V, _), not found_from(D, V).
+% the viewpoints that saw D weak would see it so again: a confirming look comes from elsewhere
+found_from(D, V) :- found_in(D, E), region_of(R, E), view_set(R, V).
 cost((S, confirm(D), V), K) :- candidate((S, confirm(D), V)), confirm_option(D, V, K).
 
 % under H2 the test sees a truss that no detection stands for yet

@@ -49,6 +49,9 @@ CASES = [
                  "", id="only-a-look-aimed-at-confirming-it-supersedes"),
     pytest.param(RADIUS + "known(k1, 870, 0, 600, 6). confirming(k1). new(d1, 870, 0, 590, 5).",
                  "reobserves(d1,k1)", id="a-smaller-cluster-does-not-supersede"),
+    # the confirming look came from elsewhere, centred on it: as many tomatoes, a better centre
+    pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). confirming(k1). new(d1, 870, 0, 630, 4).",
+                 "supersedes(d1,k1)", id="as-many-tomatoes-seen-by-the-confirming-look-supersede"),
     pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). confirming(k1). new(d1, 870, 0, 650, 9). "
                  "new(d2, 870, 0, 610, 8).",
                  "supersedes(d2,k1)", id="the-closest-better-cluster-supersedes"),

@@ -98,6 +98,14 @@ CASES = [
         id="a-checked-weak-detection-is-not-looked-at-again",
     ),
     pytest.param(
+        # d1 was seen weak from side(-50): that side would see it so again
+        ONE + "weak(d1). found_in(d1, look1). region_of(r1, look1). view_set(r1, side(-50)). "
+              "confirm_option(d1, side(-50), 300). confirm_option(d1, side(50), 600).",
+        "chosen((look,confirm(d1),side(50))) confirm(look,d1,t1,h1) views(side(50)) "
+        "skill_left score(100,600)",
+        id="a-weak-detection-is-confirmed-from-other-viewpoints-than-found-it",
+    ),
+    pytest.param(
         ONE + "done. look_option(h1, t2, side(-50), 480, 720, 400).",
         "",
         id="nothing-is-chosen-once-the-task-is-done",
