@@ -44,6 +44,7 @@ HG = Namespace(
     Abandonment abandonedBy process reason planner
     incomplete ReasoningBounds maxHypotheses solveTimeout
     scenario episode seed
+    RowRun Claim claimsPlant inRun reclaims releasedAt Heartbeat
     PlantModel model sourceFile contentHash""",
 )
 TOM = Namespace(
@@ -58,7 +59,7 @@ PROV = Namespace(
     "http://www.w3.org/ns/prov#",
     """Entity Activity wasDerivedFrom wasGeneratedBy wasInvalidatedBy wasRevisionOf
     wasInformedBy used startedAtTime endedAtTime Agent wasAssociatedWith End qualifiedEnd
-    atTime hadActivity""",
+    atTime hadActivity wasAttributedTo generatedAtTime""",
 )
 RDF_TYPE = NamedNode("http://www.w3.org/1999/02/22-rdf-syntax-ns#type")
 RDFS_LABEL = NamedNode("http://www.w3.org/2000/01/rdf-schema#label")
@@ -94,6 +95,7 @@ ONTOLOGY_GRAPH = NamedNode(_GRAPH + "ontology")
 SKILLS_GRAPH = NamedNode(_GRAPH + "skills")
 HYPOTHESIS_INDEX_GRAPH = NamedNode(_GRAPH + "hypotheses")
 GROUND_TRUTH_GRAPH = NamedNode(_GRAPH + "ground-truth")   # simulation only; never read by reasoning
+CLAIMS_GRAPH = NamedNode(_GRAPH + "claims")   # row runs: claims and heartbeats of the robots
 PLANTS_GRAPH = NamedNode(_GRAPH + "plants")   # each plant's hg:model link(s) to its model graph
 OLD_PRIOR_BASE = _GRAPH + "prior/"   # + plant: a model in the layout before model graphs; not read
 
