@@ -53,10 +53,12 @@ _log = logging.getLogger("hypograph")
 CAPABILITIES = {"RegionScan": "region_scan", "TargetedLook": "targeted_look"}
 PRIOR_QUERIES = ("select_skills", "select_trusses", "select_required_trusses")
 DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_detected",
+                    "select_handed_over",
                     "select_family_inputs", "select_current_family", "select_family_state",
                     "select_looked_regions")
 SHOWN = ("refuted", "concluded", "associate", "done", "done_with", "undetermined", "continue",
-         "next", "no_consistent", "cut_short", "chosen", "views", "score", "confirm", "weak", "unconfirmed")
+         "next", "no_consistent", "cut_short", "chosen", "views", "score", "confirm", "weak", "unconfirmed",
+         "harvested", "scan_windows")
 """The atoms of ``decide.lp`` a decision record keeps (the rest follow from them)."""
 
 
@@ -200,6 +202,8 @@ class QueryMachine:
                     facts.append(fact("capability", s.iri.value, constant(CAPABILITIES[s.capability])))
             facts += [fact("truss", t.iri.value, t.rank) for t in self.wm.trusses(self.plant)]
             facts += [fact("required", t.value) for t in self.wm.required_trusses(self.plant)]
+            # a revisited plant's known trusses: seen empty where they should be, harvested
+            facts += [fact("harvestable", t.value) for t in self.wm.harvestable(self.plant)]
             facts.append(fact("planner", constant(self.planner)))
             facts.append(fact("reobserve_radius", mm(self.reobserve_radius)))
             facts += [fact("tomato_min", t.iri.value, t.tomatoes_min)
@@ -213,6 +217,7 @@ class QueryMachine:
         graphs = self.wm.task_graphs(task)
         facts += [fact("executed", s.value) for s in self.wm.executed_skills(task, graphs=graphs)]
         facts += [fact("detected", d.value) for d in self.wm.detected(task, graphs=graphs)]
+        facts += [fact("handed_over", d.value) for d in self.wm.handed_over(task, graphs=graphs)]
         current = self.wm.current_family(task)
         self._family = None if current is None else current.iri
         if current is not None:
@@ -381,7 +386,7 @@ class QueryMachine:
         scans = d.get("next", 1)
         if scans:
             return scan_request(self.wm, self.plant, self._skill(scans[0][0]),
-                                windows=self.planner == "infogain")
+                                windows=d.has("scan_windows"))
         looks = d.get("next", 3)
         confirms = d.get("confirm", 4)
         if confirms:

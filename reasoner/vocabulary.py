@@ -45,11 +45,14 @@ HG = Namespace(
     incomplete ReasoningBounds maxHypotheses solveTimeout
     scenario episode seed
     RowRun Claim claimsPlant inRun reclaims releasedAt Heartbeat
-    PlantModel model sourceFile contentHash""",
+    PlantModel model sourceFile contentHash
+    InstanceRevision instanceOf revisionNumber visitedAt knownTruss records Change Harvest NewTruss
+    Lowering offset
+    NeighbourEvidence aboutPlant fitsTruss seenIn outlierOf EvidenceIntake""",
 )
 TOM = Namespace(
     "https://w3id.org/hypograph/tomato#",
-    "Plant Stem Truss Leaf LeafDeck tomatoesMin tomatoesMax tomatoRadiusMin tomatoRadiusMax\n    tomatoSpacingMax",
+    "Plant Stem Truss Leaf LeafDeck tomatoesMin tomatoesMax tomatoRadiusMin tomatoRadiusMax\n    tomatoSpacingMax loweringPerDayMin loweringPerDayMax",
 )
 SOSA = Namespace(
     "http://www.w3.org/ns/sosa/",
@@ -123,6 +126,12 @@ def model_graph(digest: str) -> NamedNode:
     the world model resolves a plant to it (``WorldModel.prior_graph``).
     """
     return NamedNode(f"{_GRAPH}model/{digest}")
+
+
+def instance_graph(plant: str, revision: int) -> NamedNode:
+    """The named graph of revision ``revision`` (1, 2, …) of what plant ``plant`` is known to
+    have (its trusses as measured, and what changed); the graph IRI is the revision's IRI."""
+    return NamedNode(f"{_GRAPH}instance/{plant}/{revision}")
 
 
 def localisation_graph(plant: str) -> NamedNode:

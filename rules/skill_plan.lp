@@ -15,6 +15,8 @@
 %   executed(S)               optional: S was run at least once in this episode.
 %   possible(H)               optional: hypothesis H is not refuted.
 %   assoc(H, D, T)            optional: under H, detection D is model truss T.
+%   handed_over(D)            optional: detection D came with the task, handed over from the task
+%                             on a neighbouring plant (a row): it does not stand in for the scan.
 %   missing(H, T)             optional: H associates no detection with model truss T.
 %   predicted(H, T, Lo, Hi)   optional: under H, missing T lies at heights [Lo, Hi].
 %   looked_at(H, T)           optional: a targeted look already covered the range H predicts
@@ -26,6 +28,7 @@
 %                             then nothing is planned either.
 %   cut_short(R)              optional: the current family is incomplete (hypotheses.lp): no
 %                             look can make a conclusion from it, so none is planned.
+%   harvestable(T)            optional: T is a known truss of a revisited plant (revisit.lp).
 %   planner(P)                optional: with planner(infogain) and in_table (test_selection.lp)
 %                             the look to run is chosen there, by information gain per cost; else
 %                             (planner(paper), or none) here, as Algorithm 2 does.
@@ -38,8 +41,12 @@
 %   next(S, H, T)             or, with no scan planned, the planned look at the lowest missing
 %                             truss (by rank; ties: the first hypothesis, then skill, by name).
 %   skill_left                some plan exists (a look: only when this file chooses the look).
+%   scan_windows              a region scan covers only the trusses' height windows, not the
+%                             whole region: the information-gain planner's knowledge-driven scan,
+%                             and on a revisited plant, whose trusses' windows are narrow.
 
 #defined executed/1.
+#defined handed_over/1.
 #defined looked_at/2.
 #defined predicted/4.
 #defined possible/1.
@@ -50,8 +57,9 @@
 #defined cut_short/1.
 #defined planner/1.
 #defined in_table/0.
+#defined harvestable/1.
 
-associated :- assoc(_, _, _).
+associated :- assoc(_, D, _), not handed_over(D).
 scanned :- executed(S), capability(S, region_scan).
 waiting :- done.
 waiting :- associate.
@@ -64,6 +72,9 @@ plan(S, H, T) :-
     predicted(H, T, _, _), not looked_at(H, T), not waiting.
 
 target(H, T, Lo, Hi) :- plan(_, H, T), predicted(H, T, Lo, Hi).
+
+scan_windows :- planner(infogain).
+scan_windows :- harvestable(_).
 
 by_gain :- planner(infogain), in_table.
 skill_left :- plan(_).
@@ -81,3 +92,4 @@ next(S, H, T) :- plan(S, H, T), not look_later(S, H, T), not plan(_), not by_gai
 #show next/1.
 #show next/3.
 #show skill_left/0.
+#show scan_windows/0.

@@ -24,6 +24,8 @@ from pathlib import Path
 import numpy as np
 from pyoxigraph import NamedNode
 
+from reasoner.errors import ScenarioError
+from reasoner.handover import hand_over
 from reasoner.planning import DEFAULT_PLANNER
 from reasoner.query_machine import QueryMachine
 from reasoner.report import Report
@@ -35,6 +37,7 @@ from sim.ground_truth import ground_truth_quads
 from sim.report import build_report
 from sim.row_scenario import RowScenario, load_row
 from sim.run import _abandon
+from sim.scenario import check_against_model
 from sim.scenario_spec import sample_episode
 from sim.worker import episode_rig
 
@@ -119,11 +122,23 @@ def sample_row(row: RowScenario, episode: int = 0) -> RowEpisode:
 
 
 def prepare_row(wm: WorldModel, row: RowScenario, episode: int = 0) -> None:
-    """Load every plant's prior model under the plant's name. Loading a model a plant already
-    has does nothing, so several robots may all call this on one world model."""
+    """Load every plant's prior model under the plant's name, and check that the trusses the row
+    names are the model's. Loading a model a plant already has does nothing, so several robots
+    may all call this on one world model.
+
+    Raises:
+        ScenarioError: naming the file, the plant and the truss its model does not have.
+    """
     del episode  # the models do not depend on the episode; kept for the callers' symmetry
-    for plant in row.plants:
+    for i, plant in enumerate(row.plants, 1):
         wm.load_plant(plant.prior_path, plant.name)
+        try:
+            check_against_model(plant.scenario, [t.name for t in wm.trusses(plant.name)])
+        except ScenarioError as error:
+            detail = str(error).removeprefix(f"{row.path}: ").replace("[[", "[[plant.", 1)
+            where = f"[[plant]] #{i} ({plant.name}): " if row.spacing is None else \
+                f"plant {plant.name} (drawn from {plant.scenario.name}): "
+            raise ScenarioError(f"{row.path}: {where}{detail}") from None
 
 
 def work_plant(
@@ -133,15 +148,19 @@ def work_plant(
 ) -> Report:
     """One visit: the base to ``plant``, the poses of the plants in view, the plant's task.
 
-    The plants' models must be loaded (:func:`prepare_row`). Returns the report of the task
-    (``run --json``'s object, scenario = the row's name) with ``plant`` and the seconds.
+    The task starts with the evidence the tasks on its neighbours recorded about ``plant``
+    (``evidence_taken``: the detections it became) and ends by handing its own left-over
+    detections to the neighbours they fit (``neighbour_evidence``). The plants' models must be
+    loaded (:func:`prepare_row`). Returns the report of the task (``run --json``'s object,
+    scenario = the row's name) with ``plant``, those two lists and the seconds.
     """
     start = time.perf_counter()
     row.plant(plant)  # a plant the row does not have fails here, naming the row's plants
     sampled = sample_row(row, episode)
     k = sampled.position(plant)
     scene = sampled.visit(k)
-    for name, (x, y) in sampled.poses(k).items():
+    poses = sampled.poses(k)
+    for name, (x, y) in poses.items():
         wm.set_plant_pose(name, [x, y, 0.0])
     camera = CameraModel(width=width, height=width * 3 // 4)
     with episode_rig(scene, camera) as rig:
@@ -153,14 +172,20 @@ def work_plant(
                 task, plant, (row.name, episode, scene.seed),
                 [(t.model, t.center) for t in scene.trusses],
                 plants=[t.plant for t in scene.trusses]))
+            taken = wm.take_in_evidence(task, plant)
             machine = QueryMachine(wm, plant, skills.executors(), on_step=on_step,
                                    planner=planner, look_options=skills.look_options)
             result = machine.run(task)
+            handed = hand_over(wm, task, [name for name in poses if name != plant])
             report = build_report(wm, task)
         except BaseException as error:
             _abandon(wm, task, error, owner)
             raise
     report["plant"] = plant
+    report["evidence_taken"] = [d.value for d in taken]
+    report["neighbour_evidence"] = [
+        {"detection": h.detection.value, "plant": h.plant, "evidence": h.evidence.value,
+         "trusses": [t.value for t in h.trusses]} for h in handed]
     report["seconds"] = {"total": round(time.perf_counter() - start, 3),
                          "skills": round(skills.seconds, 3),
                          "association": round(result.timing.association, 4)}

@@ -13,6 +13,9 @@ The class is put together from one part per kind of named graph:
 * :mod:`~reasoner.world_model.frames` — the localisation graphs and positions along frame chains;
 * :mod:`~reasoner.world_model.measurements` — tasks and one graph per skill execution;
 * :mod:`~reasoner.world_model.hypotheses` — hypothesis graphs and the hypothesis index graph;
+* :mod:`~reasoner.world_model.neighbours` — in a row, evidence about the neighbouring plants;
+* :mod:`~reasoner.world_model.instances` — the instance graphs: what each plant is known to
+  have after the visits that concluded, revised, never overwritten;
 
 and :mod:`~reasoner.world_model.terms` reads values out of query rows for all of them. Each
 write-side module builds its quads in pure functions (``execution_quads``, ``family_quads``, …)
@@ -30,15 +33,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from reasoner.errors import InputError, StoreError
-from reasoner.world_model.frames import Frames
-from reasoner.world_model.hypotheses import Hypotheses
-from reasoner.world_model.measurements import Measurements
+from reasoner.world_model.instances import Instances
+from reasoner.world_model.neighbours import Neighbours
 from reasoner.world_model.session import DEFAULT_QUERY_TIMEOUT, open_backend, query_text
 
 __all__ = ["DEFAULT_QUERY_TIMEOUT", "WorldModel", "open_world_model", "query_text"]
 
 
-class WorldModel(Hypotheses, Measurements, Frames):
+class WorldModel(Neighbours, Instances):
     """A named-graph world model over pyoxigraph or a SPARQL endpoint.
 
     Args:
