@@ -133,6 +133,7 @@ class Associator:
                 facts.append(fact("tomato_range", t.iri.value, t.tomatoes_min or 1, t.tomatoes_max))
         facts += [fact("spacing", s.lower.value, s.upper.value, mm(s.z_min), mm(s.z_max))
                   for s in self.wm.spacings(self.plant)]
+        facts += [fact("harvestable", t.value) for t in self.wm.harvestable(self.plant)]
         return facts
 
     def detection_facts(self, task: NamedNode) -> tuple[list[Fact], list[NamedNode]]:

@@ -126,14 +126,15 @@ def scan_request(wm: WorldModel, plant: str, skill: SkillDescription, *,
                  windows: bool = False) -> SkillRequest:
     """A region scan over the ROI from the lowest predicted truss to the highest predicted
     leaf-removal level (both from queries), along the stem; with ``windows``, only over the
-    height windows of the model's required trusses (the union of where they can be)."""
+    height windows of the model's required trusses (the union of where they can be), and on a
+    revisited plant of the slot a new truss may fill."""
     trusses = wm.trusses(plant)
     deck = wm.leaf_deck(plant)
     low = wm.stem_point(plant, min(t.z_min for t in trusses))[2]
     high = wm.stem_point(plant, deck.z_max)[2]
     bands = None
     if windows:
-        required = set(wm.required_trusses(plant))
+        required = set(wm.required_trusses(plant)) | set(wm.new_truss_slots(plant))
         bands = tuple(sorted((wm.stem_point(plant, t.z_min)[2], wm.stem_point(plant, t.z_max)[2])
                              for t in trusses if t.iri in required)) or None
     return SkillRequest(skill, plant, _stem_axis(wm, plant), low, high,

@@ -24,6 +24,9 @@
 %   tomatoes(D, N)            optional: detection D is a cluster of N tomatoes.
 %   tomato_tolerance(K)       optional, default 0: tomatoes a cluster may count beyond Hi
 %                             (a tomato tracked twice across viewpoints).
+%   harvestable(T)            optional: T is a known truss of a revisited plant (revisit.lp); a
+%                             region seen empty where T should be says harvested, and forbids
+%                             no matching.
 %
 % Output
 %   assign(D, T)              detection D is model truss T.
@@ -44,7 +47,7 @@
 %        min(abs Hi, z(Dk) + gap Hi(Tk, T), z(Dm) - gap Lo(T, Tm)) + Tol]
 %     over the matched trusses Tk below and Tm above T (matching.lp states it once). A matching
 %     is forbidden if that range is empty (Lo > Hi) or lies inside an empty(E, ELo, EHi) region
-%     (ELo <= Lo, Hi <= EHi; evidence.lp states it once).
+%     (ELo <= Lo, Hi <= EHi; evidence.lp states it once), unless T is harvestable.
 %   - Minimise the number of outliers.
 %
 % Why the predicted range is no output here: an exact max/min over every matched neighbour,
@@ -61,6 +64,7 @@
 #defined tomato_range/3.
 #defined tomatoes/2.
 #defined tomato_tolerance/1.
+#defined harvestable/1.
 
 % --- Candidates (no choice involved: all of this is computed while grounding) ---------------
 
@@ -136,7 +140,8 @@ assoc(matching, D, T) :- assign(D, T).
 % Only a truss whose window meets an evident empty region can have its predicted range inside it.
 ranged(matching, T) :- window(T, Lo, Hi), evident(_, ELo, EHi), Lo <= EHi, ELo <= Hi.
 
-:- missing(matching, T), window(T, _, _), inside((matching, T), E), evident(E, _, _).
+:- missing(matching, T), window(T, _, _), inside((matching, T), E), evident(E, _, _),
+   not harvestable(T).
 
 #minimize { 1, D : outlier(D) }.
 

@@ -22,11 +22,16 @@
 %   view_set(E, V)            optional: the viewpoints of E's look (evidence.lp): a look from
 %                             one side (side(D)) refutes and covers only together with a look
 %                             from another side.
+%   harvestable(T)            optional: T is a known truss of a revisited plant (revisit.lp):
+%                             evidence that it is not where H predicts it says it was harvested.
 %
 % Output
 %   refuted(H, E, T)          H is refuted because it leaves T missing and predicts T inside
 %                             the region E seen empty (evidence.lp: inside/2, evident/3; for
 %                             two one-sided looks, E is the second of them by azimuth).
+%   harvested(H, T)           H leaves harvestable T missing and T's predicted range was seen
+%                             empty (as refuted/3 would say for any other truss): under H, T is
+%                             gone, and no longer required (task.lp).
 %   possible(H)               H is not refuted.
 %   looked_at(H, T)           a look covered the whole range H predicts for missing T (looking
 %                             there again would tell nothing new): a look all around, or
@@ -43,9 +48,14 @@
 #defined current/1.
 #defined truss/2.
 #defined incomplete/2.
+#defined harvestable/1.
 
-refuted(H, E, T) :- missing(H, T), inside((H, T), E), evident(E, _, _), not paired(E).
-refuted(H, E2, T) :- missing(H, T), inside((H, T), both(E1, E2)), evident(both(E1, E2), _, _).
+refuted(H, E, T) :- missing(H, T), inside((H, T), E), evident(E, _, _), not paired(E),
+    not harvestable(T).
+refuted(H, E2, T) :- missing(H, T), inside((H, T), both(E1, E2)), evident(both(E1, E2), _, _),
+    not harvestable(T).
+% A known truss of a revisited plant that is not there is harvested, not a refutation.
+harvested(H, T) :- missing(H, T), inside((H, T), E), evident(E, _, _), harvestable(T).
 paired(both(E1, E2)) :- evident(both(E1, E2), _, _).
 refuted(H) :- refuted(H, _, _).
 looked_at(H, T) :- missing(H, T), inside((H, T), E), looked(E, _, _), not one_sided(E).
@@ -62,6 +72,7 @@ no_consistent(F) :- possible_count(F, 0).
 cut_short(R) :- current(F), incomplete(F, R).
 
 #show refuted/3.
+#show harvested/2.
 #show possible/1.
 #show looked_at/2.
 #show looked_from/3.

@@ -16,6 +16,8 @@
 %   unconfirmed(H, T)         optional: H localises required truss T only by a weak detection
 %                             that no look checked yet (quality.lp): not done with T.
 %   skill_left                optional: a skill is planned (skill_plan.lp).
+%   harvested(H, T)           optional: under H, required truss T was harvested (hypotheses.lp):
+%                             it is no longer required.
 %
 % Output
 %   done_with(H)              concluded H associates every required truss.
@@ -37,8 +39,10 @@
 #defined no_consistent/1.
 #defined current/1.
 #defined unconfirmed/2.
+#defined harvested/2.
 
 covers(H, T) :- assoc(H, _, T).
+covers(H, T) :- harvested(H, T).
 lacks(H) :- concluded(H), required(T), not covers(H, T).
 lacks(H) :- concluded(H), unconfirmed(H, _).
 stopped :- cut_short(_).

@@ -36,6 +36,7 @@ import tomllib
 from collections.abc import Iterable
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from reasoner.errors import InputError, ScenarioError
 from reasoner.resources import plant_model_path
@@ -57,6 +58,12 @@ def load_scenario(path: str | Path, *, check_prior: bool = True) -> Scenario:
         ScenarioError: naming the file and the key (or line) that is wrong.
     """
     path = Path(path)
+    scenario = ScenarioParser(path).scenario(read_toml(path))
+    return resolve_prior(scenario, path) if check_prior else scenario
+
+
+def read_toml(path: Path) -> dict[str, Any]:
+    """The TOML table of a scenario file, or a ScenarioError naming the file and the line."""
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
@@ -65,19 +72,21 @@ def load_scenario(path: str | Path, *, check_prior: bool = True) -> Scenario:
         raise ScenarioError(f"{path}: not a text file (a scenario is UTF-8 TOML): byte "
                             f"{error.start} is {error.object[error.start]:#04x}") from error
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError(f"{path}: TOML syntax error: {error}") from error
-    scenario = ScenarioParser(path).scenario(data)
-    if check_prior:
-        prior = Path(scenario.prior)
-        name = str(path.parent / prior) if prior.suffix == ".ttl" else scenario.prior
-        try:
-            resolved = plant_model_path(name)
-        except InputError as error:
-            raise ScenarioError(f"{path}: key 'prior': {error}") from error
-        scenario = replace(scenario, prior_path=resolved)
-    return scenario
+
+
+def resolve_prior(scenario: Scenario, path: Path) -> Scenario:
+    """``scenario`` with its ``prior`` resolved to a plant model file (a shipped name, or a path
+    relative to the scenario file ``path``)."""
+    prior = Path(scenario.prior)
+    name = str(path.parent / prior) if prior.suffix == ".ttl" else scenario.prior
+    try:
+        resolved = plant_model_path(name)
+    except InputError as error:
+        raise ScenarioError(f"{path}: key 'prior': {error}") from error
+    return replace(scenario, prior_path=resolved)
 
 
 def check_against_model(scenario: Scenario, truss_names: Iterable[str]) -> None:

@@ -138,8 +138,8 @@ class ScenarioParser:
             radius=radius,
         )
 
-    def leaf(self, table: Mapping[str, Any], i: int) -> LeafSpec:
-        where = f"[[leaf]] #{i}: "
+    def leaf(self, table: Mapping[str, Any], i: int, array: str = "[[leaf]]") -> LeafSpec:
+        where = f"{array} #{i}: "
         self.keys(table, _LEAF_KEYS, where)
         if ("occludes" in table) == ("center" in table):
             raise self.fail(where, "give either 'occludes' or 'center'")

@@ -9,6 +9,7 @@ this module ← :mod:`sim.scenario_parser` ← :mod:`sim.scenario`.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -157,23 +158,7 @@ def sample_episode(scenario: Scenario, index: int, seed: int) -> Episode:
                                   (truss.radius.low, truss.radius.high))
         trusses.append(TrussInstance(truss.model, center, z, azimuth if xy is None else None,
                                      tomatoes))
-    leaves: list[LeafInstance] = []
-    for leaf in scenario.leaves:
-        if leaf.center is not None:
-            size = (leaf.size[0].sample(rng), leaf.size[1].sample(rng))
-            center = (leaf.center[0].sample(rng), leaf.center[1].sample(rng),
-                      leaf.center[2].sample(rng))
-            leaves.append(LeafInstance(center, size, leaf.yaw.sample(rng)))
-            continue
-        chosen = rng.choice(len(leaf.occludes), size=leaf.choose, replace=False)
-        for k in sorted(int(c) for c in chosen):
-            leaves.append(leaf_in_front(
-                trusses[by_model[leaf.occludes[k]]],
-                size=(leaf.size[0].sample(rng), leaf.size[1].sample(rng)),
-                distance=leaf.distance.sample(rng),
-                lateral=leaf.offset[0].sample(rng),
-                vertical=leaf.offset[1].sample(rng),
-            ))
+    leaves = sample_leaves(scenario.leaves, {t.model: t for t in trusses if t.model}, rng)
     return Episode(
         scenario=scenario.name,
         index=index,
@@ -185,3 +170,27 @@ def sample_episode(scenario: Scenario, index: int, seed: int) -> Episode:
         leaves=tuple(leaves),
         stem_radius=stem_radius,
     )
+
+
+def sample_leaves(specs: Sequence[LeafSpec], trusses: Mapping[str, TrussInstance],
+                  rng: np.random.Generator) -> list[LeafInstance]:
+    """Draw the leaves ``specs`` describe, in front of ``trusses`` (by model name) where they
+    occlude one, from ``rng`` in file order."""
+    leaves: list[LeafInstance] = []
+    for leaf in specs:
+        if leaf.center is not None:
+            size = (leaf.size[0].sample(rng), leaf.size[1].sample(rng))
+            center = (leaf.center[0].sample(rng), leaf.center[1].sample(rng),
+                      leaf.center[2].sample(rng))
+            leaves.append(LeafInstance(center, size, leaf.yaw.sample(rng)))
+            continue
+        chosen = rng.choice(len(leaf.occludes), size=leaf.choose, replace=False)
+        for k in sorted(int(c) for c in chosen):
+            leaves.append(leaf_in_front(
+                trusses[leaf.occludes[k]],
+                size=(leaf.size[0].sample(rng), leaf.size[1].sample(rng)),
+                distance=leaf.distance.sample(rng),
+                lateral=leaf.offset[0].sample(rng),
+                vertical=leaf.offset[1].sample(rng),
+            ))
+    return leaves

@@ -1,0 +1,96 @@
+% revisit.lp - a plant seen again: where its known trusses can be now, and what changed.
+%
+% Two questions about the instance graph of a plant (what an earlier visit concluded it has),
+% each asked with its own facts (one answer set):
+%   windows:  where the next visit looks for each known truss, and for a new one above them;
+%   changes:  what a concluded visit changed against the revision before it.
+%
+%   clingo revisit.lp FACTS.lp
+%
+% All lengths are integers in millimetres (lowering in millimetres per day); identifiers may be
+% constants (t1) or strings (IRIs).
+%
+% Input (windows)
+%   known(T, Z)               the current revision knows truss T, measured Z above the stem base.
+%   days(N)                   whole days since that visit (rounded up).
+%   lowering(Lo, Hi)          the plant model's lowering per day (tom:loweringPerDayMin/Max).
+%   slack(S)                  how far a measured centre may be off (a truss seen partly).
+%   model_spacing(Lo, Hi)     a spacing of the plant model between neighbouring trusses.
+%   slot(S)                   the IRI a new truss would get (above the top known truss).
+%
+% Output (windows)
+%   instance_truss(T, Rank, Lo, Hi)   T is a truss of the plant now, Rank 1 the lowest, its
+%                             centre at heights [Lo, Hi]: its last height lowered by N days of
+%                             lowering, +- the slack. The slot gets the next rank, the model's
+%                             spacing above the top known truss, lowered alike.
+%   instance_spacing(T1, T2, Lo, Hi)  T2 is the next truss above T1: known neighbours keep the
+%                             gap they were measured at (+- twice the slack) - a lowering moves
+%                             every truss by one shared offset, not each on its own; the slot
+%                             lies the model's spacing above the top.
+%   harvestable(T)            known truss T may be gone: a look that could see it and saw
+%                             nothing in its window says harvested (hypotheses.lp).
+%   instance_required(T)      the task must localise known truss T (or find it harvested); a new
+%                             truss is required once a revision knows it.
+%   slot(S)                   as given: the region scan covers its window too.
+%
+% Input (changes)
+%   known(T, Z)               as above: the revision before.
+%   measured(T, Z)            the concluded visit localised truss T at height Z.
+%   slack(S)                  as above.
+%
+% Output (changes)
+%   harvested(T)              known T is not in the conclusion (it concluded T harvested).
+%   appeared(T)               T is in the conclusion and was not known: a new truss.
+%   lowered(D)                the plant was lowered by D: the mean of the known trusses' moves.
+%   strays(T)                 T moved by more than twice the slack from that shared offset: the
+%                             visit is no coherent revision of the one before.
+
+#defined known/2.
+#defined days/1.
+#defined lowering/2.
+#defined slack/1.
+#defined model_spacing/2.
+#defined slot/1.
+#defined measured/2.
+
+% --- windows ---------------------------------------------------------------------------------
+
+rank(T, R + 1) :- known(T, Z), R = #count { T2 : known(T2, Z2), Z2 < Z }.
+top(T, Z) :- known(T, Z), not known_above(T).
+known_above(T) :- known(T, Z), known(_, Z2), Z2 > Z.
+next_up(T1, T2) :- rank(T1, R), rank(T2, R + 1).
+
+drift(N * Lo, N * Hi) :- days(N), lowering(Lo, Hi).
+sp(Lo, Hi) :- Lo = #min { L : model_spacing(L, _) }, Hi = #max { H : model_spacing(_, H) },
+    model_spacing(_, _).
+
+instance_truss(T, R, Z - D - S, Z - C + S) :- known(T, Z), rank(T, R), drift(C, D), slack(S).
+instance_truss(New, R + 1, Z + L - D - S, Z + H - C + S) :-
+    slot(New), top(T, Z), rank(T, R), sp(L, H), drift(C, D), slack(S).
+
+instance_spacing(T1, T2, Z2 - Z1 - 2 * S, Z2 - Z1 + 2 * S) :-
+    next_up(T1, T2), known(T1, Z1), known(T2, Z2), slack(S).
+instance_spacing(T, New, L, H) :- slot(New), top(T, _), sp(L, H).
+
+harvestable(T) :- known(T, _).
+instance_required(T) :- known(T, _).
+
+% --- changes ---------------------------------------------------------------------------------
+
+seen(T) :- measured(T, _).
+harvested(T) :- known(T, _), not seen(T).
+appeared(T) :- measured(T, _), not known(T, _).
+move(T, Z0 - Z) :- known(T, Z0), measured(T, Z).
+lowered(S / N) :- S = #sum { M, T : move(T, M) }, N = #count { T : move(T, _) }, N > 0.
+strays(T) :- move(T, M), lowered(D), slack(S), M - D > 2 * S.
+strays(T) :- move(T, M), lowered(D), slack(S), D - M > 2 * S.
+
+#show instance_truss/4.
+#show instance_spacing/4.
+#show harvestable/1.
+#show instance_required/1.
+#show slot/1.
+#show harvested/1.
+#show appeared/1.
+#show lowered/1.
+#show strays/1.
