@@ -9,6 +9,7 @@
     hypograph graph [--store P | --endpoint URL] [--task IRI] [--out FILE.svg|.png|.html|.dot]
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
     hypograph experiment [--situations …] [--episodes N] [--jobs J] [--out DIR]
+    hypograph row --scenario FILE --robots R [--endpoint URL] [--json]   robots on a row
     hypograph rules FILE.lp… [clingo options]                             the stock clingo
 
 User errors print one line on stderr (``hypograph: error: …``) and exit with status 1, or 2 for
@@ -449,6 +450,12 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return experiment.cmd_experiment(args)
 
 
+def cmd_row(args: argparse.Namespace) -> int:
+    from sim import fleet
+
+    return fleet.cmd_row(args)
+
+
 def cmd_rules(args: argparse.Namespace) -> int:
     return clingo_application(args.arguments)
 
@@ -616,6 +623,22 @@ def build_parser() -> argparse.ArgumentParser:
                    help="perception as configured at design time (the paper's): do not split "
                         "clusters by the model's tomatoes per truss")
     p.set_defaults(func=cmd_experiment)
+
+    p = sub.add_parser("row", help="several robots work a row of plants on one shared world model")
+    p.add_argument("--scenario", metavar="FILE", required=True, help="row scenario TOML")
+    p.add_argument("--robots", type=_natural("", least=1), default=2, metavar="R",
+                   help="robot processes, each with its own world model on the endpoint")
+    p.add_argument("--endpoint", metavar="URL", type=_endpoint,
+                   help="SPARQL 1.1 endpoint to share (default: an oxigraph serve started for "
+                        "the run, with a temporary store, stopped after)")
+    p.add_argument("--episode", type=_natural("episodes are numbered from 0"), default=0,
+                   metavar="I", help="the row's episode, from 0; its seed is the row's seed + I")
+    p.add_argument("--json", action="store_true", help="print the row report as one JSON object")
+    p.add_argument("--width", type=_width, default=320,
+                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (height = 3/4)")
+    p.add_argument("--planner", choices=PLANNERS, default=DEFAULT_PLANNER,
+                   help="how each task chooses its tests (as for run)")
+    p.set_defaults(func=cmd_row)
 
     # No options of its own (no prefix characters): every argument, dashes included, is clingo's.
     p = sub.add_parser("rules", prefix_chars="\0", add_help=False,

@@ -4,9 +4,7 @@ session) and, where it is installed, a Virtuoso Open Source server (a second SPA
 from __future__ import annotations
 
 import shutil
-import socket
 import subprocess
-import sys
 import time
 import urllib.parse
 import urllib.request
@@ -15,23 +13,11 @@ from pathlib import Path
 
 import pytest
 
+from reasoner.errors import StoreError
 from reasoner.world_model import WorldModel
+from sim.server import OxigraphServer, free_port
 
 DATA = Path(__file__).parent / "data"
-
-
-def _oxigraph_binary() -> str | None:
-    beside = Path(sys.executable).parent / "oxigraph"
-    if beside.is_file():
-        return str(beside)
-    return shutil.which("oxigraph")
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port: int = s.getsockname()[1]
-        return port
 
 
 def _wait_for(url: str, process: subprocess.Popen[bytes], seconds: float, what: str,
@@ -60,22 +46,13 @@ def clear_endpoint(update_url: str) -> None:
 @pytest.fixture(scope="session")
 def oxigraph_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     """An ``oxigraph serve`` on 127.0.0.1 for the whole session; yields its URL."""
-    binary = _oxigraph_binary()
-    if binary is None:
-        pytest.fail("the oxigraph server binary is missing: pip install 'oxigraph>=0.5.8,<0.6'")
-    port = _free_port()
-    location = tmp_path_factory.mktemp("oxigraph")
-    log = location.parent / "oxigraph.log"
-    with log.open("wb") as out:
-        process = subprocess.Popen(
-            [binary, "serve", "--location", str(location), "--bind", f"127.0.0.1:{port}"],
-            stdout=subprocess.DEVNULL, stderr=out,
-        )
-    url = f"http://127.0.0.1:{port}"
-    _wait_for(f"{url}/query", process, 20, "oxigraph serve", log)
-    yield url
-    process.terminate()
-    process.wait(timeout=10)
+    server = OxigraphServer(tmp_path_factory.mktemp("oxigraph"))
+    try:
+        server.start()
+    except StoreError as error:
+        pytest.fail(str(error))
+    yield server.url
+    server.stop()
 
 
 @pytest.fixture
@@ -132,7 +109,7 @@ def virtuoso_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
         pytest.skip("Virtuoso Open Source is not installed (Debian: apt-get install "
                     "virtuoso-opensource-7-bin, as .ci/run does)")
     folder = tmp_path_factory.mktemp("virtuoso")
-    sql_port, http_port = _free_port(), _free_port()
+    sql_port, http_port = free_port(), free_port()
     ini = folder / "virtuoso.ini"
     ini.write_text(_VIRTUOSO_INI.format(folder=folder, sql_port=sql_port, http_port=http_port))
     process = subprocess.Popen([binary, "+foreground", "+configfile", str(ini)], cwd=folder,

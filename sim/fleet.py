@@ -1,0 +1,345 @@
+"""Several robots on one row (``hypograph row``): robot processes sharing one world model.
+
+Each robot is a process of its own (multiprocessing, spawn) with its own world model on the
+shared SPARQL endpoint. A robot loops: read the run's claims, let ``rules/claims.lp`` name the
+next plant (:mod:`reasoner.assignment`), append a claim, wait out the settle time, read back,
+and work the plant (:func:`sim.row.work_plant`) only if its claim won; a robot that lost moves
+on. A thread of each robot appends heartbeats; a plant whose robot fell silent before finishing
+it is reclaimed by another robot, which ends the silent robot's task there as abandoned. The
+robots stop when every plant is finished. Nothing is assigned by this process: it prepares the
+world model (the plants' models, the run), starts the robots, relays what they finished, and
+reads the world model afterwards for the row report (:mod:`sim.row_report`).
+
+Without an endpoint, :func:`run_fleet` starts ``oxigraph serve`` for the run
+(:class:`sim.server.OxigraphServer`) and stops it after.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import multiprocessing
+import queue
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pyoxigraph import NamedNode
+
+from reasoner.assignment import assign, try_claim
+from reasoner.errors import HypographError, InputError, StoreError
+from reasoner.planning import DEFAULT_PLANNER
+from reasoner.query_machine import QueryMachine
+from reasoner.report import Report
+from reasoner.rule_engine import Fact
+from reasoner.vocabulary import AGENT_BASE, plant_iri
+from reasoner.world_model import WorldModel
+from reasoner.world_model.claims import ClaimBoard, RowTask, start_run
+from sim.row_scenario import RowScenario, load_row
+from sim.server import OxigraphServer, answers
+
+Work = Callable[..., Report]
+"""One robot's visit of one plant: ``work(wm, row, plant, *, episode, owner, width, planner,
+on_step)`` returns the task's report (:func:`sim.row.work_plant`)."""
+
+
+@dataclass(frozen=True)
+class FleetOptions:
+    """How the robots work the row.
+
+    Attributes:
+        episode: the row's episode (its seed is the row's seed + episode).
+        width: image width in pixels.
+        planner: how each task chooses its tests.
+        beat: seconds between a robot's heartbeats.
+        stale_after: a robot silent for longer (s) has stopped: its plant may be reclaimed.
+        settle: seconds a robot waits after its claim before reading the claims back; a claim
+            whose write took more than half of it is released instead of worked.
+        poll: seconds a robot with nothing to claim waits before it reads again.
+        deadline: seconds after which the robots still running are stopped and the run fails
+            (None: no bound).
+    """
+
+    episode: int = 0
+    width: int = 320
+    planner: str = DEFAULT_PLANNER
+    beat: float = 1.0
+    stale_after: float = 10.0
+    settle: float = 0.05
+    poll: float = 0.2
+    deadline: float | None = None
+
+
+@dataclass
+class FleetResult:
+    """What a fleet run left: the robots' summaries of the plants they finished (in the order
+    they finished), the tasks the world model holds, the robots' exits and errors, its size."""
+
+    row: RowScenario
+    robots: int
+    endpoint: str
+    run: NamedNode
+    seconds: float
+    plants: list[dict[str, Any]]
+    tasks: list[RowTask]
+    exits: list[int | None]
+    errors: list[str]
+    triples: int
+    graphs: int
+    lost_claims: int = 0
+    reclaims: int = 0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def robot_iri(run: NamedNode, index: int) -> NamedNode:
+    """The agent of robot ``index`` (1, 2, …) of ``run``: fresh per run, so a robot of an
+    earlier run on the same server is never taken for one of this run."""
+    return NamedNode(f"{AGENT_BASE}robot/{run.value.rsplit('/', 1)[-1]}-{index}")
+
+
+# --- one robot (a process of its own) ----------------------------------------------------------
+
+
+class _Heart(threading.Thread):
+    """Appends the robot's heartbeats (on a world model of its own) until stopped."""
+
+    def __init__(self, endpoint: str, run: NamedNode, robot: NamedNode, beat: float) -> None:
+        super().__init__(daemon=True)
+        self.board = ClaimBoard(WorldModel(endpoint=endpoint, load_ontology=False), run, robot)
+        self.beat = beat
+        self.stopped = threading.Event()
+
+    def run(self) -> None:
+        while not self.stopped.is_set():
+            with contextlib.suppress(HypographError, OSError):  # the next beat may get through
+                self.board.beat()
+            self.stopped.wait(self.beat)
+
+
+@contextlib.contextmanager
+def _decision_timer(samples: list[float]) -> Iterator[None]:
+    """Time every decision's world-model queries (``QueryMachine.decision_facts``) in this
+    robot process: the decision latency over HTTP the row report gives."""
+    original = QueryMachine.decision_facts
+
+    def timed(machine: QueryMachine, task: NamedNode) -> list[Fact]:
+        start = time.perf_counter()
+        try:
+            return original(machine, task)
+        finally:
+            samples.append(time.perf_counter() - start)
+
+    QueryMachine.decision_facts = timed  # type: ignore[method-assign,assignment]
+    try:
+        yield
+    finally:
+        QueryMachine.decision_facts = original  # type: ignore[method-assign]
+
+
+def _summary(wm: WorldModel, report: Report, index: int, robot: NamedNode,
+             decisions: list[float]) -> dict[str, Any]:
+    """What a robot tells the fleet of a plant it finished (the row report's entry)."""
+    task = NamedNode(report["task"])
+    family = wm.current_family(task)
+    evaluation = report.get("evaluation") or {}
+    return {
+        "plant": report["plant"], "robot": index, "agent": robot.value, "task": report["task"],
+        "status": report["status"], "outcome": evaluation.get("outcome"),
+        "viewpoints": report["viewpoints"], "executions": len(report["skills"]),
+        "families": 0 if family is None else family.sequence,
+        "conclusions": int(report["conclusion"] is not None),
+        "detections": len(report["detections"]),
+        "seconds": (report.get("seconds") or {}).get("total"),
+        "decision_seconds": [round(s, 6) for s in decisions],
+    }
+
+
+def _abandon_stale(wm: WorldModel, board: ClaimBoard, stale: NamedNode, plant: str,
+                   robot: NamedNode) -> None:
+    """End the tasks on ``plant`` of the robot whose claim ``stale`` was reclaimed."""
+    owner = next(c.robot for c in board.state().claims if c.iri == stale)
+    for task in wm.unfinished_tasks(plant, owner):
+        wm.abandon(task, f"its robot stopped; the plant was reclaimed by {robot.value}",
+                   owner=robot)
+
+
+def robot_main(index: int, robots: int, endpoint: str, run: NamedNode, row: RowScenario,
+               options: FleetOptions, work: Work | None, messages: Any) -> None:
+    """One robot's life: claim, work, next, until every plant of the row is finished.
+
+    Tells the fleet on ``messages`` each plant it finished, each claim it lost, and an error
+    that stopped it (then exits non-zero: its claim goes stale and another robot reclaims it).
+    """
+    if work is None:
+        from sim.row import work_plant
+
+        work = work_plant
+    robot = robot_iri(run, index)
+    try:
+        wm = WorldModel(endpoint=endpoint, load_ontology=False)
+        board = ClaimBoard(wm, run, robot)
+        heart = _Heart(endpoint, run, robot, options.beat)
+        heart.start()
+        plants = [plant_iri(p.name) for p in row.plants]
+        names = {plant_iri(p.name): p.name for p in row.plants}
+        start = (index - 1) * len(plants) // robots
+        samples: list[float] = []
+        with _decision_timer(samples):
+            while True:
+                now = assign(board.state(), plants, robot, stale_after=options.stale_after,
+                             start=start)
+                if now.row_done:
+                    break
+                if now.next is None:
+                    time.sleep(options.poll)
+                    continue
+                attempt = try_claim(board, now.next, plants, reclaims=now.reclaims,
+                                    stale_after=options.stale_after, start=start,
+                                    settle=options.settle)
+                if attempt != "won":
+                    messages.put((attempt, index, names[now.next]))
+                    continue
+                if now.reclaims is not None:
+                    _abandon_stale(wm, board, now.reclaims, names[now.next], robot)
+                    messages.put(("reclaimed", index, names[now.next]))
+                samples.clear()
+                report = work(wm, row, names[now.next], episode=options.episode, owner=robot,
+                              width=options.width, planner=options.planner, on_step=None)
+                messages.put(("finished", index, _summary(wm, report, index, robot, samples)))
+        heart.stopped.set()
+    except BaseException as error:
+        messages.put(("error", index, f"robot {index}: {error}"))
+        raise SystemExit(1) from None
+
+
+# --- the fleet -----------------------------------------------------------------------------------
+
+
+def _check_endpoint(endpoint: str) -> None:
+    if not answers(endpoint, timeout=5):
+        raise StoreError(f"the endpoint {endpoint} does not answer (is the SPARQL server "
+                         "running? e.g. oxigraph serve --location DIR)")
+
+
+def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
+              options: FleetOptions | None = None, *, work: Work | None = None,
+              prepare: Callable[[WorldModel, RowScenario, int], None] | None = None,
+              on_message: Callable[[str, int, Any], None] | None = None) -> FleetResult:
+    """Run ``robots`` robot processes on ``row`` until every plant is finished.
+
+    Args:
+        endpoint: the SPARQL endpoint to share; None starts ``oxigraph serve`` for the run.
+        work: one visit of one plant (default :func:`sim.row.work_plant`); a module-level
+            function, as the robots are spawned processes.
+        prepare: loads the row's plants into the world model (default
+            :func:`sim.row.prepare_row`).
+        on_message: called with each robot message (``finished``, ``lost``, ``released``,
+            ``reclaimed``, ``error``), the robot's index and its content, as it arrives.
+
+    Raises:
+        InputError: fewer than one robot.
+        StoreError: the endpoint does not answer, or the server did not start.
+        HypographError: the robots stopped with plants unfinished (naming a robot's error).
+    """
+    if robots < 1:
+        raise InputError(f"--robots {robots}: a row needs at least one robot")
+    options = options or FleetOptions()
+    if endpoint is None:
+        with OxigraphServer() as server:
+            return run_fleet(row, robots, server.url, options, work=work, prepare=prepare,
+                             on_message=on_message)
+    _check_endpoint(endpoint)
+    if prepare is None:
+        from sim.row import prepare_row
+
+        prepare = prepare_row
+    with WorldModel(endpoint=endpoint) as wm:
+        prepare(wm, row, options.episode)
+        run = start_run(wm, f"row {row.name}, episode {options.episode}, {robots} robot(s)")
+        context = multiprocessing.get_context("spawn")
+        messages = context.Queue()
+        processes = [context.Process(target=robot_main, name=f"robot-{i}",
+                                     args=(i, robots, endpoint, run, row, options, work, messages))
+                     for i in range(1, robots + 1)]
+        started = time.perf_counter()
+        for process in processes:
+            process.start()
+        plants: list[dict[str, Any]] = []
+        errors: list[str] = []
+        counts = {"lost": 0, "reclaimed": 0}
+        while True:
+            try:
+                kind, index, content = messages.get(timeout=0.2)
+            except queue.Empty:
+                if all(not p.is_alive() for p in processes):
+                    break
+                if options.deadline is not None and \
+                        time.perf_counter() - started > options.deadline:
+                    for process in processes:
+                        process.kill()
+                    errors.insert(0, f"the row was not finished within {options.deadline} s")
+                continue
+            if kind == "finished":
+                plants.append(content)
+            elif kind == "error":
+                errors.append(content)
+            elif kind in counts:
+                counts[kind] += 1
+            if on_message is not None:
+                on_message(kind, index, content)
+        seconds = time.perf_counter() - started
+        for process in processes:
+            process.join(timeout=10)
+        board = ClaimBoard(wm, run)
+        tasks = board.tasks()
+        finished = {t.plant for t in tasks if t.finished}
+        missing = [p.name for p in row.plants if plant_iri(p.name) not in finished]
+        if missing:
+            why = errors[0] if errors else "no robot reported an error"
+            raise HypographError(f"the robots stopped with {len(missing)} plant(s) unfinished "
+                                 f"({', '.join(missing)}): {why}")
+        return FleetResult(row, robots, endpoint, run, seconds, plants, tasks,
+                           [p.exitcode for p in processes], errors, wm.quad_count(),
+                           len(wm.graphs()), lost_claims=counts["lost"],
+                           reclaims=counts["reclaimed"], extra={"episode": options.episode})
+
+
+def _progress(total: int) -> Callable[[str, int, Any], None]:
+    done = [0]
+
+    def show(kind: str, index: int, content: Any) -> None:
+        if kind == "finished":
+            done[0] += 1
+            outcome = f", {content['outcome']}" if content.get("outcome") else ""
+            print(f"… [{done[0]}/{total}] plant {content['plant']}: {content['status']}{outcome}, "
+                  f"{content['viewpoints']} viewpoints (robot {index})", file=sys.stderr)
+        elif kind == "reclaimed":
+            print(f"… robot {index} reclaims plant {content} (its robot stopped)", file=sys.stderr)
+        elif kind == "error":
+            print(f"… {content}", file=sys.stderr)
+
+    return show
+
+
+def cmd_row(args: argparse.Namespace) -> int:
+    """``hypograph row``."""
+    from sim.row_report import format_row_report, row_report
+
+    path = Path(args.scenario)
+    if not path.is_file():
+        raise InputError(f"{path}: no such row scenario file")
+    row = load_row(path)
+    if not 0 <= args.episode < row.episodes:
+        raise InputError(f"--episode {args.episode}: row {row.name!r} has episodes 0 to "
+                         f"{row.episodes - 1}")
+    options = FleetOptions(episode=args.episode, width=args.width, planner=args.planner)
+    result = run_fleet(row, args.robots, args.endpoint, options,
+                       on_message=_progress(len(row.plants)))
+    report = row_report(result)
+    print(json.dumps(report, indent=2) if args.json else format_row_report(report))
+    return 0
