@@ -9,6 +9,7 @@
     hypograph graph [--store P | --endpoint URL] [--task IRI] [--out FILE.svg|.png|.html|.dot]
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
     hypograph experiment [--situations …] [--episodes N] [--jobs J] [--out DIR]
+    hypograph revisit --scenario FILE [--store P] [--json]                one plant, visit by visit
     hypograph row --scenario FILE --robots R [--endpoint URL] [--json]   robots on a row
     hypograph rules FILE.lp… [clingo options]                             the stock clingo
 
@@ -444,6 +445,12 @@ def cmd_report(args: argparse.Namespace) -> int:
     return report.cmd_report(args)
 
 
+def cmd_revisit(args: argparse.Namespace) -> int:
+    from sim import revisit
+
+    return revisit.cmd_revisit(args)
+
+
 def cmd_experiment(args: argparse.Namespace) -> int:
     from sim import experiment
 
@@ -583,6 +590,22 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also write the report as one self-contained page: frames saved by "
                         "run --save-images, the world-model picture, the decisions")
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("revisit", help="visit one plant again and again: what a visit measured "
+                                       "is what the next starts from; changes found and recorded")
+    p.add_argument("--scenario", metavar="FILE", required=True,
+                   help="revisit scenario TOML (a scenario plus [[visit]] tables), e.g. "
+                        "sim/scenarios/revisits/three_truss_revisits.toml")
+    p.add_argument("--episode", type=_natural("episodes are numbered from 0"), default=0,
+                   metavar="I", help="episode index, from 0 (the first visit's seed is the "
+                                     "scenario's seed + I)")
+    p.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    _store_options(p)
+    p.add_argument("--width", type=_width, default=320,
+                   help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (height = 3/4)")
+    p.add_argument("--planner", choices=PLANNERS, default=DEFAULT_PLANNER,
+                   help="how each visit chooses its tests (as for run)")
+    p.set_defaults(func=cmd_revisit)
 
     p = sub.add_parser("sim", help="run one skill alone on one episode of a scenario")
     p.add_argument("--scenario", metavar="FILE", required=True,

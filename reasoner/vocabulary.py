@@ -52,7 +52,8 @@ HG = Namespace(
 )
 TOM = Namespace(
     "https://w3id.org/hypograph/tomato#",
-    "Plant Stem Truss Leaf LeafDeck tomatoesMin tomatoesMax tomatoRadiusMin tomatoRadiusMax\n    tomatoSpacingMax loweringPerDayMin loweringPerDayMax",
+    "Plant Stem Truss Leaf LeafDeck tomatoesMin tomatoesMax tomatoRadiusMin tomatoRadiusMax\n"
+    "    tomatoSpacingMax loweringPerDayMin loweringPerDayMax",
 )
 SOSA = Namespace(
     "http://www.w3.org/ns/sosa/",

@@ -263,7 +263,7 @@ def _judge(visit: Visit, found: Mapping[str, Any]) -> dict[str, Any]:
 
 def run_revisit(
     scenario_file: str | Path, episode: int = 0, *, store: str | None = None,
-    width: int = 320, planner: str = DEFAULT_PLANNER,
+    endpoint: str | None = None, width: int = 320, planner: str = DEFAULT_PLANNER,
     on_step: Callable[[str], None] | None = None, wm: WorldModel | None = None,
 ) -> Report:
     """Run every visit of episode ``episode`` in order on one world model; report each.
@@ -276,7 +276,7 @@ def run_revisit(
     scenario = load_revisit(scenario_file)
     sampled = visits(scenario, episode)
     camera = CameraModel(width=width, height=width * 3 // 4)
-    wm = wm or open_world_model(store=store)
+    wm = wm or open_world_model(store=store, endpoint=endpoint)
     plant = wm.load_plant(scenario.first.prior_path or scenario.first.prior,
                           f"revisit-{Path(scenario_file).stem}-{episode}")
     check_against_model(scenario.first, [t.name for t in wm.trusses(plant)])
@@ -337,8 +337,8 @@ def format_revisit(report: Report) -> str:
 
 def cmd_revisit(args: argparse.Namespace) -> int:
     """``hypograph revisit``."""
-    report = run_revisit(args.scenario, args.episode, store=args.store, width=args.width,
-                         planner=args.planner)
+    report = run_revisit(args.scenario, args.episode, store=args.store, endpoint=args.endpoint,
+                         width=args.width, planner=args.planner)
     print(json.dumps(report, indent=2) if args.json else format_revisit(report))
     return 0
 

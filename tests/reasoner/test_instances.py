@@ -1,0 +1,139 @@
+"""The instance graph on a fake world: each concluded visit of a plant is a revision of what it is
+known to have, the next visit starts from it, and the changes (lowered, harvested, new) are
+found, recorded and queried."""
+
+from __future__ import annotations
+
+import datetime as dt
+
+import pytest
+from pyoxigraph import NamedNode
+
+from reasoner.errors import ValidationError
+from reasoner.query_machine import QueryMachine, TaskOutcome
+from reasoner.validation import shacl_violations
+from reasoner.vocabulary import instance_graph, plant_base, plant_iri
+from reasoner.world_model import WorldModel
+from reasoner.world_model.instances import Changes, KnownTruss, RevisionOutcome, revision_quads
+from tests.reasoner.fake_world import FakeTruss, FakeWorld
+
+PLANT = "three_truss"
+FIRST = dt.datetime(2026, 3, 2, 8, 0, tzinfo=dt.UTC)
+
+
+def _truss(name: str) -> str:
+    return plant_base(PLANT) + name
+
+
+def _visit(wm: WorldModel, world: FakeWorld, day: int) -> tuple[TaskOutcome, RevisionOutcome]:
+    wm.visit_time = FIRST + dt.timedelta(days=day)
+    task = wm.start_task(PLANT)
+    outcome = QueryMachine(wm, PLANT, world.executors()).run(task)  # type: ignore[arg-type]
+    return outcome, wm.revise(PLANT, task)
+
+
+def _plant(*heights: float, hidden: int | None = None) -> FakeWorld:
+    return FakeWorld([FakeTruss((0.87, 0.0, z), hidden_from_front=i == hidden)
+                      for i, z in enumerate(heights)])
+
+
+def test_a_plant_never_revisited_is_looked_for_as_its_model_says(memory_wm: WorldModel) -> None:
+    assert memory_wm.current_revision(PLANT) is None
+    assert [(t.name, t.z_min, t.z_max) for t in memory_wm.trusses(PLANT)] == [
+        ("truss1", 0.30, 0.45), ("truss2", 0.48, 0.72), ("truss3", 0.66, 0.98)]
+    assert memory_wm.harvestable(PLANT) == []
+
+
+def test_a_concluded_visit_is_revision_1_and_the_next_visit_looks_in_narrow_windows(
+        memory_wm: WorldModel) -> None:
+    outcome, revision = _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    assert outcome.status == "done"
+    assert revision.revision == instance_graph(PLANT, 1)
+    assert revision.changes == Changes()
+    # three days on: each known truss within 0..90 mm below where it was, +- 35 mm; a slot above
+    memory_wm.visit_time = FIRST + dt.timedelta(days=3)
+    windows = {t.name: (round(t.z_min, 3), round(t.z_max, 3)) for t in memory_wm.trusses(PLANT)}
+    assert windows == {"truss1": (0.235, 0.395), "truss2": (0.455, 0.615),
+                       "truss3": (0.675, 0.835), "truss4": (0.855, 1.115)}
+    assert [t.value for t in memory_wm.required_trusses(PLANT)] == [
+        _truss("truss1"), _truss("truss2"), _truss("truss3")]
+
+
+def test_a_lowered_plant_is_one_shared_offset_and_revises_the_revision_before(
+        memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    outcome, revision = _visit(memory_wm, _plant(0.31, 0.53, 0.75), 3)
+    assert outcome.status == "done"
+    assert revision.changes.lowered == pytest.approx(0.05, abs=0.002)
+    assert revision.changes.harvested == () and revision.changes.new == ()
+    first, second = memory_wm.revisions(PLANT)
+    assert (second.previous, second.current, first.current) == (first.iri, True, False)
+    assert memory_wm.current_revision(PLANT) == second
+
+
+def test_harvested_below_and_new_on_top_are_found_recorded_and_no_longer_required(
+        memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    # truss1 harvested, a new truss set 0.22 m above truss3, everything 0.05 m lower
+    outcome, revision = _visit(memory_wm, _plant(0.53, 0.75, 0.97), 4)
+    assert outcome.status == "done"
+    assert [t.value for t in revision.changes.harvested] == [_truss("truss1")]
+    assert [t.value for t in revision.changes.new] == [_truss("truss4")]
+    assert [t.value for t in memory_wm.required_trusses(PLANT)] == [
+        _truss("truss2"), _truss("truss3"), _truss("truss4")]
+    history = memory_wm.truss_history(PLANT, NamedNode(_truss("truss1")))
+    assert [(n, change) for n, _, _, change in history] == [(1, None), (2, "Harvest")]
+    since = memory_wm.changes_since(PLANT, FIRST + dt.timedelta(days=1))
+    assert [(n, kind, truss) for n, _, kind, truss, _ in since] == [
+        (2, "Harvest", "truss1"), (2, "Lowering", None), (2, "NewTruss", "truss4")]
+
+
+def test_a_known_truss_hidden_behind_a_leaf_is_found_not_harvested(memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    outcome, revision = _visit(memory_wm, _plant(0.32, 0.54, 0.76, hidden=1), 3)
+    assert outcome.status == "done"
+    assert revision.changes.harvested == ()
+    assert revision.changes.lowered == pytest.approx(0.04, abs=0.002)
+
+
+def test_an_undetermined_visit_writes_no_revision(memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    world = _plant(0.32, 0.54, 0.76, hidden=0)
+    world.reachable = False  # the look for the hidden truss cannot be made
+    outcome, revision = _visit(memory_wm, world, 3)
+    assert outcome.status == "undetermined"
+    assert revision.revision is None and "not done" in revision.reason
+    assert len(memory_wm.revisions(PLANT)) == 1
+
+
+def test_a_truss_that_moved_on_its_own_is_no_revision(memory_wm: WorldModel) -> None:
+    known = [KnownTruss(NamedNode(_truss(f"truss{i}")), (0.08, 0.0, z), FIRST)
+             for i, z in ((1, 0.36), (2, 0.58), (3, 0.80))]
+    moved = [known[0], known[1], KnownTruss(known[2].iri, (0.08, 0.0, 0.62), FIRST)]
+    changes = memory_wm.changes(PLANT, known, moved)
+    assert [t.value for t in changes.strays] == [_truss("truss3")]
+    with pytest.raises(ValidationError, match="moved apart from the plant's shared offset"):
+        memory_wm._check(PLANT, [], moved, changes)
+
+
+def test_a_revision_that_breaks_the_model_s_spacings_is_refused(memory_wm: WorldModel) -> None:
+    # two trusses 0.05 m apart: no spacing of the model (0.18-0.28 m) allows it
+    close = [KnownTruss(NamedNode(_truss(f"truss{i}")), (0.08, 0.0, z), FIRST)
+             for i, z in ((1, 0.36), (2, 0.41))]
+    with pytest.raises(ValidationError, match="truss2"):
+        memory_wm._check(PLANT, [], close, Changes())
+
+
+def test_the_shapes_refuse_a_revision_that_knows_no_truss() -> None:
+    quads = revision_quads(PLANT, 1, conclusion=plant_iri(PLANT), previous=None, visited=FIRST,
+                           stem=plant_iri(PLANT), frame=plant_iri(PLANT), trusses=[],
+                           changes=Changes())
+    assert any("knows at least one truss" in line for line in shacl_violations(quads))
+
+
+def test_the_plants_whose_model_was_corrected(memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    _visit(memory_wm, _plant(0.31, 0.53, 0.75), 3)
+    rows = memory_wm.select("select_corrected_plants")
+    assert [(r["plant"].value, int(r["revisions"].value), int(r["changes"].value))
+            for r in rows] == [(plant_iri(PLANT).value, 2, 1)]
