@@ -25,6 +25,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/association.py --quick
 	$(BIN)/python bench/episode.py --quick
 	$(BIN)/python bench/ik.py --quick
+	$(BIN)/python bench/row_http.py --quick
 
 experiment: $(STAMP)
 	$(BIN)/hypograph experiment --jobs 2 --out results

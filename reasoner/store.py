@@ -33,10 +33,14 @@ from __future__ import annotations
 import contextlib
 import http.client
 import json
+import select
+import socket
+import ssl
 import threading
 import time
 import traceback
 import urllib.parse
+import weakref
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Protocol, TypeVar
@@ -406,6 +410,95 @@ def _endpoints(url: str) -> tuple[str, str]:
     return root + "/query", root + "/update"
 
 
+def _without_opening_comments(query: str) -> str:
+    """``query`` from its first line that is neither blank nor a comment (before it, a ``#``
+    cannot be inside an IRI or a string)."""
+    start = 0
+    while start < len(query):
+        end = query.find("\n", start)
+        line = query[start:] if end < 0 else query[start:end]
+        if line.strip() and not line.lstrip().startswith("#"):
+            break
+        start = len(query) if end < 0 else end + 1
+    return query[start:]
+
+
+def _readable(sock: socket.socket) -> bool:
+    """Whether ``sock`` has something to read (or its end was closed), without waiting."""
+    if hasattr(select, "poll"):  # select() fails on descriptors past 1023
+        poller = select.poll()
+        poller.register(sock, select.POLLIN)
+        return bool(poller.poll(0))
+    return bool(select.select([sock], [], [], 0)[0])
+
+
+class _Connection:
+    """One kept-alive HTTP/1.1 connection to an endpoint's host.
+
+    Opening a connection per request cost more than the query (about 1 ms on loopback, against
+    0.1 ms for a decision's query on the server), so one is kept per thread and host. A request
+    goes out in one write, head and body together: ``http.client`` writes them apart, and the
+    second write wakes the server a second time (0.15 ms on loopback). The answer is read by
+    ``http.client``'s own parser.
+    """
+
+    def __init__(self, parts: urllib.parse.SplitResult) -> None:
+        self.https = parts.scheme == "https"
+        self.netloc = parts.netloc
+        self.host = parts.hostname or ""
+        self.port = parts.port or (443 if self.https else 80)
+        self.sock: socket.socket | None = None
+
+    def is_open(self) -> bool:
+        """Whether a kept connection is there and looks usable: an idle connection with
+        something to read has been closed by the server (or holds stray bytes), and is closed
+        here too."""
+        if self.sock is not None and _readable(self.sock):
+            self.close()
+        return self.sock is not None
+
+    def close(self) -> None:
+        if self.sock is not None:
+            self.sock.close()
+            self.sock = None
+
+    def exchange(self, method: str, target: str, data: bytes, headers: Mapping[str, str],
+                 deadline: _Deadline | None, timeout: float) -> tuple[int, str, bytes]:
+        """Send one request and read its whole answer: status, reason and body. With a
+        deadline every step is bounded by the time left, else by ``timeout``."""
+        left = deadline.left() if deadline is not None else None
+        bound = timeout if left is None else left
+        if self.sock is None:
+            sock = socket.create_connection((self.host, self.port), bound)
+            sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            if self.https:
+                sock = ssl.create_default_context().wrap_socket(sock, server_hostname=self.host)
+            self.sock = sock
+        sock = self.sock
+        sock.settimeout(bound)
+        head = [f"{method} {target} HTTP/1.1", f"Host: {self.netloc}",
+                *(f"{name}: {value}" for name, value in headers.items()),
+                f"Content-Length: {len(data)}", "", ""]
+        sock.sendall("\r\n".join(head).encode("latin-1") + data)
+        response = http.client.HTTPResponse(sock, method=method)
+        try:
+            response.begin()
+            chunks = []
+            while True:
+                if deadline is not None:
+                    deadline.check()
+                    sock.settimeout(deadline.left())
+                chunk = response.read1(1 << 16)
+                if not chunk:
+                    break
+                chunks.append(chunk)
+        finally:
+            response.close()
+        if response.will_close:
+            self.close()
+        return response.status, response.reason, b"".join(chunks)
+
+
 class RemoteStore:
     """A SPARQL 1.1 endpoint (the Protocol for queries and updates; dumps by a SELECT).
 
@@ -413,7 +506,8 @@ class RemoteStore:
     ``…/query``, updates at ``…/update``), its query URL (``…/query``), or one URL for both
     (``…/sparql``, as Virtuoso); ``update_url`` overrides the update URL. ``timeout`` bounds
     connecting and each read of an update, a listing or a dump (seconds); a query has its own
-    bound (see the module).
+    bound (see the module). Each thread keeps one HTTP/1.1 connection per host (see
+    :class:`_Connection`); :meth:`close` closes them all.
     """
 
     def __init__(self, url: str, *, timeout: float = 10.0, update_url: str | None = None) -> None:
@@ -425,52 +519,70 @@ class RemoteStore:
         if update_url is not None:
             self.update_url = update_url
         self.timeout = timeout
+        self._local = threading.local()  # each thread's kept-alive connections, by host
+        self._lock = threading.Lock()
+        # every thread's connections, for close(); a thread's go when it ends
+        self._open: weakref.WeakSet[_Connection] = weakref.WeakSet()
         self.ask("ASK WHERE { }", timeout=timeout)  # fail now, clearly, if nobody answers
 
     def _post(self, url: str, params: list[tuple[str, str]], accept: str,
-              deadline: _Deadline | None = None) -> bytes:
+              deadline: _Deadline | None = None, *, idempotent: bool = True) -> bytes:
         data = urllib.parse.urlencode(params).encode()
         headers = {"Accept": accept, "Content-Type": "application/x-www-form-urlencoded"}
-        return self._send("POST", url, data, headers, deadline)
+        return self._send("POST", url, data, headers, deadline, idempotent=idempotent)
 
     def _send(self, method: str, url: str, data: bytes | None, headers: dict[str, str],
-              deadline: _Deadline | None) -> bytes:
-        """One HTTP exchange; with a deadline, every step is bounded by the time left."""
+              deadline: _Deadline | None, *, idempotent: bool = True) -> bytes:
+        """One HTTP exchange on this thread's kept-alive connection to the host of ``url``.
+
+        With a deadline, connecting, sending and every read are bounded by the time left. A
+        connection that failed, timed out or was left half read is closed (the next request
+        connects again). Servers close idle kept-alive connections whenever they like: an
+        ``idempotent`` request (a query; an ``INSERT DATA``, since a store is a set of quads)
+        that finds its reused connection closed before any answer is sent once more on a new
+        one.
+        """
         parts = urllib.parse.urlsplit(url)
-        kind = http.client.HTTPSConnection if parts.scheme == "https" else http.client.HTTPConnection
-        left = deadline.left() if deadline is not None else None
-        connection = kind(parts.netloc, timeout=self.timeout if left is None else left)
-        try:
-            connection.connect()
-            sock = connection.sock
-            target = parts.path or "/"
-            connection.request(method, f"{target}?{parts.query}" if parts.query else target,
-                               body=data, headers=headers)
-            response = connection.getresponse()
-            chunks = []
-            while True:
-                if deadline is not None:
-                    deadline.check()
-                    sock.settimeout(deadline.left())
-                chunk = response.read1(1 << 16)
-                if not chunk:
-                    break
-                chunks.append(chunk)
-            body = b"".join(chunks)
-        except TimeoutError:
-            if deadline is not None and deadline.passed():
-                raise deadline.error() from None
-            raise StoreError(f"endpoint {self.url} did not answer within {self.timeout} s") from None
-        except (OSError, http.client.HTTPException) as error:
-            raise StoreError(f"endpoint {self.url} does not answer: {error}") from None
-        finally:
-            connection.close()
-        if response.status >= 400:
+        target = parts.path or "/"
+        if parts.query:
+            target += f"?{parts.query}"
+        connections: dict[tuple[str, str], _Connection] = (
+            self._local.__dict__.setdefault("connections", {}))
+        key = (parts.scheme, parts.netloc)
+        connection = connections.get(key)
+        if connection is None:
+            connection = connections[key] = _Connection(parts)
+            with self._lock:
+                self._open.add(connection)
+        while True:
+            reused = connection.is_open()
+            try:
+                status, reason, body = connection.exchange(
+                    method, target, data or b"", headers, deadline, self.timeout)
+                break
+            except (http.client.RemoteDisconnected, BrokenPipeError, ConnectionResetError,
+                    ConnectionAbortedError) as error:
+                connection.close()
+                if not (reused and idempotent):
+                    raise StoreError(f"endpoint {self.url} does not answer: {error}") from None
+            except TimeoutError:
+                connection.close()
+                if deadline is not None and deadline.passed():
+                    raise deadline.error() from None
+                raise StoreError(f"endpoint {self.url} did not answer within {self.timeout} s"
+                                 ) from None
+            except (OSError, http.client.HTTPException) as error:
+                connection.close()
+                raise StoreError(f"endpoint {self.url} does not answer: {error}") from None
+            except BaseException:  # e.g. the deadline's QueryError: the answer is half read
+                connection.close()
+                raise
+        if status >= 400:
             lines = body.decode(errors="replace").strip().splitlines()
-            detail = lines[0] if lines else response.reason
-            if response.status == 400:
+            detail = lines[0] if lines else reason
+            if status == 400:
                 raise QueryError(f"endpoint {self.url} rejected the request: {detail}")
-            raise StoreError(f"endpoint {self.url} answered {response.status}: {detail}")
+            raise StoreError(f"endpoint {self.url} answered {status}: {detail}")
         return body
 
     def _query(
@@ -482,8 +594,15 @@ class RemoteStore:
         name: str,
         timeout: float | None,
     ) -> bytes:
-        """The endpoint's JSON results document for ``query``."""
-        params = [("query", bind_values(query, substitutions or {}, name))]
+        """The endpoint's JSON results document for ``query``.
+
+        Sent as a form (the Protocol's "query via URL-encoded POST"; Virtuoso 7 never answers a
+        query POSTed directly), without the comment lines it opens with: percent-encoding is a
+        tenth of a query's time over HTTP, and a shipped query's opening comment is half its
+        text.
+        """
+        text = _without_opening_comments(bind_values(query, substitutions or {}, name))
+        params = [("query", text)]
         params += [("default-graph-uri", g.value) for g in default_graph or []]
         params += [("named-graph-uri", g.value) for g in named_graphs or []]
         deadline = _Deadline(name, timeout)
@@ -556,7 +675,9 @@ class RemoteStore:
 
     def insert(self, quads: Sequence[ox.Quad]) -> None:
         if quads:
-            self._post(self.update_url, [("update", insert_data(quads))], "*/*")
+            update = insert_data(quads)
+            self._post(self.update_url, [("update", update)], "*/*",
+                       idempotent=update.startswith("INSERT DATA"))
 
     def graphs(self) -> list[ox.NamedNode]:
         _, rows = self.select("SELECT DISTINCT ?g WHERE { GRAPH ?g { } }", name="the graph list")
@@ -568,7 +689,7 @@ class RemoteStore:
         return sorted((g for g in found if isinstance(g, ox.NamedNode)), key=lambda g: g.value)
 
     def dump(self, fmt: ox.RdfFormat, *, prefixes: Mapping[str, str] | None = None) -> bytes:
-        body = self._post(self.query_url, [("query", _DUMP)], "application/sparql-results+json")
+        body = self._query(_DUMP, None, None, None, "the dump", None)
         result = self._results(body, "the dump", _rows)
         if isinstance(result, bool):
             raise StoreError(f"endpoint {self.url} answered the dump with a boolean")
@@ -584,4 +705,7 @@ class RemoteStore:
         return ox.serialize(quads, format=fmt, prefixes=dict(prefixes or {})) or b""
 
     def close(self) -> None:
-        pass
+        """Close the kept-alive connections of every thread."""
+        with self._lock:
+            for connection in list(self._open):
+                connection.close()

@@ -1,0 +1,317 @@
+"""Benchmark: a 1,000-plant row's world model on ``oxigraph serve``, decisions over HTTP.
+
+What it measures (the target: decision latency over HTTP ≤ 5 ms p95 at 1,000 plants):
+
+* The world model of a row where every plant's task is finished, built as
+  ``bench/worldmodel.py`` builds its N-plant stores (the ``three_truss`` prior re-based per
+  plant, a pose, a task with a scan of 3 detections, a family of 2 hypotheses and a look that
+  saw one prediction empty), then finished as the query machine would finish it: the empty
+  look refutes its hypothesis, a look under the other finds the missing truss, a new family of
+  one hypothesis revises the first, the task concludes, with a decision record per step.
+* Load time: the dataset is built in an embedded store (not timed), written as N-Quads and
+  sent to a fresh ``oxigraph serve`` (the binary beside this Python) on a free loopback port,
+  either in one request (``--load bulk``, default: a POST of the whole dataset to the server's
+  graph store, ``/store``) or one Graph Store Protocol request per named graph (``--load gsp``:
+  ``POST /store?graph=IRI`` with N-Triples), never quad by quad.
+* Decision latency over HTTP: for a random plant, exactly the queries the query machine runs
+  for one decision (``QueryMachine.decision_facts`` on a ``WorldModel(endpoint=…)``, its
+  once-per-task prior facts already read), timed end to end: median and p95, and per query.
+  The same decisions on the embedded store that was built are interleaved with them, so the
+  HTTP overhead is the difference under the same background load.
+
+Run from the repository root::
+
+    python bench/row_http.py                     # 1,000 plants, bulk load, 1,000 decisions
+    python bench/row_http.py --quick             # 50 plants, 100 decisions (CI smoke, < 30 s)
+    python bench/row_http.py --plants 1000 --load gsp
+    python bench/row_http.py --markdown bench/ROW_HTTP_RESULTS.md   # also write the table
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import random
+import shutil
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.parse
+import urllib.request
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # the sibling benchmark's builders
+
+import pyoxigraph as ox
+from worldmodel import (
+    MODEL,
+    OxigraphRun,
+    Plant,
+    Sample,
+    percentile,
+    rebase,
+    sample,
+    source_version,
+    template_quads,
+    write_episode,
+)
+
+from reasoner.records import DetectionRecord, ExecutionRecord, HypothesisRecord, ViewpointRecord
+from reasoner.world_model import WorldModel
+
+TARGET_P95_MS = 5.0
+FULL_PLANTS = 1_000
+QUICK_PLANTS = 50
+
+
+# --- the row's world model, every task finished -----------------------------------------------
+
+
+def finish_episode(wm: WorldModel, task: ox.NamedNode, plant: str,
+                   skills: dict[str, ox.NamedNode], rng: random.Random) -> None:
+    """Finish the task ``write_episode`` left open, as the query machine would.
+
+    The look it ended with saw a prediction of the first hypothesis empty: that refutes it. A
+    look under the second finds the truss it predicts; the detections are matched again into a
+    family of one hypothesis (revising the first family), which concludes the task. Every step
+    is a decision record.
+    """
+    first, second = wm.hypotheses(task)
+    region = wm.looked_regions(task)[0]
+    scan, look = (e.iri for e in wm.executions(task))
+    states = {s.iri: s for s in wm.family_state(task)}
+    step = wm.write_decision(task, rule_files=["decide.lp"], atoms=["refuted"], queries=[],
+                             status="continue", informed_by=[scan, look])
+    (missing,) = states[first.iri].predicted
+    wm.refute(first.iri, truss=missing, region=region.iri, execution=look, decision=step)
+    (target, (low, high)), = states[second.iri].predicted.items()
+    x, y, z = wm.to_robot_frame(plant, (0.0, 0.0, (low + high) / 2))
+    found = ExecutionRecord(
+        skills["TargetedLook"], hypothesis=second.iri, target=target,
+        viewpoints=[ViewpointRecord((x - 0.4, y, z), (x, y, z), True)],
+        detections=[DetectionRecord((x - 0.05, y, z + rng.gauss(0, 0.01)), 0.02, 4)],
+        looked=(low, high), events=["completed"],
+    )
+    execution, (new,) = wm.write_execution(task, found)
+    associations = {**states[second.iri].associations, new: target}
+    detections = [d.iri for d in wm.detections(task)]
+    outliers = tuple(d for d in detections if d not in associations)
+    step = wm.write_decision(task, rule_files=["decide.lp"], atoms=["associate"], queries=[],
+                             status="continue", informed_by=[execution])
+    _, (hypothesis,) = wm.write_family(task, [HypothesisRecord(associations, outliers=outliers)],
+                                       derived_from=detections, revises=first.family,
+                                       decision=step)
+    step = wm.write_decision(task, rule_files=["decide.lp"], atoms=["done"], queries=[],
+                             status="done")
+    wm.conclude(task, hypothesis, decision=step)
+
+
+def build(n: int, seed: int) -> tuple[WorldModel, list[Plant]]:
+    """An embedded world model of an ``n``-plant row, every plant's task concluded."""
+    rng = random.Random(seed)
+    template = template_quads()
+    wm = WorldModel()
+    names = [f"p{i:05d}" for i in range(n)]
+    wm.insert([q for name in names for q in rebase(template, name)])
+    skills = {s.capability: s.iri for s in wm.skills()}
+    model = wm.trusses(names[0])
+    truss_names = [t.name for t in model]
+    ranges = {t.name: (t.z_min, t.z_max) for t in model}
+    plants = []
+    for name in names:
+        task = write_episode(wm, name, skills, truss_names, ranges, rng)
+        finish_episode(wm, task, name, skills, rng)
+        plants.append(Plant(name, task))
+    return wm, plants
+
+
+# --- the server -------------------------------------------------------------------------------
+
+
+def oxigraph_binary() -> str:
+    """The ``oxigraph`` server program beside this Python (PyPI ``oxigraph``), or on PATH."""
+    beside = Path(sys.executable).parent / "oxigraph"
+    found = str(beside) if beside.is_file() else shutil.which("oxigraph")
+    if found is None:
+        raise SystemExit("the oxigraph server is missing: pip install 'oxigraph>=0.5.8,<0.6'")
+    return found
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port: int = s.getsockname()[1]
+        return port
+
+
+@contextmanager
+def oxigraph_serve() -> Iterator[str]:
+    """A fresh ``oxigraph serve`` on a free loopback port, its store in a temporary folder;
+    yields its URL and stops it after."""
+    with tempfile.TemporaryDirectory(prefix="row-http-") as folder:
+        url = f"http://127.0.0.1:{free_port()}"
+        process = subprocess.Popen(
+            [oxigraph_binary(), "serve", "--location", folder, "--bind", url.removeprefix("http://")],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            deadline = time.monotonic() + 20
+            ask = urllib.parse.urlencode({"query": "ASK {}"})
+            while True:
+                try:
+                    urllib.request.urlopen(f"{url}/query?{ask}", timeout=1).read()
+                    break
+                except OSError:
+                    if process.poll() is not None or time.monotonic() > deadline:
+                        raise SystemExit(f"oxigraph serve did not start on {url}") from None
+                    time.sleep(0.05)
+            yield url
+        finally:
+            process.terminate()
+            process.wait(timeout=10)
+
+
+def post(url: str, body: bytes, content_type: str) -> None:
+    request = urllib.request.Request(url, data=body, headers={"Content-Type": content_type})
+    urllib.request.urlopen(request, timeout=600).read()
+
+
+def load(url: str, wm: WorldModel, how: str) -> tuple[float, int]:
+    """Send the embedded world model's dataset to the server; the seconds it took (from the
+    serialisation on) and the number of requests."""
+    start = time.perf_counter()
+    if how == "bulk":
+        post(f"{url}/store", wm.dump(ox.RdfFormat.N_QUADS), "application/n-quads")
+        return time.perf_counter() - start, 1
+    graphs: dict[str, list[ox.Triple]] = {}
+    for q in ox.parse(wm.dump(ox.RdfFormat.N_QUADS), format=ox.RdfFormat.N_QUADS):
+        key = "default" if isinstance(q.graph_name, ox.DefaultGraph) else q.graph_name.value
+        graphs.setdefault(key, []).append(q.triple)
+    for graph, triples in graphs.items():
+        target = "default" if graph == "default" else urllib.parse.urlencode({"graph": graph})
+        post(f"{url}/store?{target}", ox.serialize(triples, format=ox.RdfFormat.N_TRIPLES) or b"",
+             "application/n-triples")
+    return time.perf_counter() - start, len(graphs)
+
+
+# --- measuring --------------------------------------------------------------------------------
+
+
+def same_facts(remote: WorldModel, local: WorldModel, plants: Sequence[Plant]) -> None:
+    """The decision's facts over HTTP are those of the embedded store (else stop)."""
+    from reasoner.query_machine import QueryMachine
+
+    for plant in plants:
+        facts = [sorted(map(str, QueryMachine(wm, plant.name, {}).decision_facts(plant.task)))
+                 for wm in (remote, local)]
+        if facts[0] != facts[1]:
+            raise SystemExit(f"the decision facts of {plant.name} differ over HTTP")
+
+
+def latency(sample_: Sample) -> dict[str, Any]:
+    """Median and p95 of whole decisions (ms), and the per-query medians."""
+    ms = [d * 1e3 for d in sample_.decisions]
+    summary = sample_.summary()
+    return {"repeats": len(ms), "median_ms": statistics.median(ms),
+            "p95_ms": percentile(ms, 0.95), "per_query_ms": summary["per_query_ms"],
+            "calls": summary["calls"]}
+
+
+def run(plants_n: int, how: str, repeat: int, seed: int) -> dict[str, Any]:
+    """Build the row, load it into a fresh server, and time decisions over HTTP and embedded."""
+    start = time.perf_counter()
+    local, plants = build(plants_n, seed)
+    result: dict[str, Any] = {"plants": plants_n, "quads": local.quad_count(),
+                              "graphs": len(local.graphs()),
+                              "build_s": time.perf_counter() - start, "load": how}
+    with oxigraph_serve() as url:
+        result["load_s"], result["requests"] = load(url, local, how)
+        remote = WorldModel(endpoint=url)
+        if remote.quad_count() != result["quads"]:
+            raise SystemExit(f"the server holds {remote.quad_count()} quads, not {result['quads']}")
+        rng = random.Random(seed + 1)
+        same_facts(remote, local, rng.sample(plants, min(3, len(plants))))
+        runs = [OxigraphRun(remote, "facts"), OxigraphRun(local, "facts")]
+        sample(runs, [plants, plants], rng, 20, 20, 0.0)  # warm up
+        http, embedded = sample(runs, [plants, plants], rng, repeat, repeat, 0.0)
+        result["http"], result["embedded"] = latency(http), latency(embedded)
+        remote.close()
+    result["loadavg"] = os.getloadavg()[0]
+    local.close()
+    return result
+
+
+# --- reporting and the command line -----------------------------------------------------------
+
+
+def report(r: dict[str, Any]) -> str:
+    """The tables of one run and its PASS/FAIL line."""
+    h, e = r["http"], r["embedded"]
+    lines = [
+        f"Decision latency over HTTP on `oxigraph serve` ({MODEL}, every task concluded; commit "
+        f"{source_version()}; pyoxigraph {ox.__version__}, Python {platform.python_version()}, "
+        f"{platform.machine()}, {os.cpu_count()} CPUs; load avg {r['loadavg']:.1f})",
+        "",
+        "| plants | quads | graphs | load | requests | load (s) | HTTP median (ms) | HTTP p95 (ms) "
+        "| embedded median (ms) | embedded p95 (ms) | decisions |",
+        "|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|",
+        f"| {r['plants']:,} | {r['quads']:,} | {r['graphs']:,} | {r['load']} | {r['requests']:,} "
+        f"| {r['load_s']:.2f} | {h['median_ms']:.3f} | {h['p95_ms']:.3f} | {e['median_ms']:.3f} "
+        f"| {e['p95_ms']:.3f} | {h['repeats']} |",
+        "",
+        "Per query (median ms per call; calls per decision):",
+        "",
+        "| query | calls | HTTP | embedded |",
+        "|---|---:|---:|---:|",
+    ]
+    for name, calls in h["calls"].items():
+        lines.append(f"| {name} | {calls} | {h['per_query_ms'][name]:.3f} | "
+                     f"{e['per_query_ms'].get(name, float('nan')):.3f} |")
+    passed = h["p95_ms"] <= TARGET_P95_MS
+    lines += ["", f"{'PASS' if passed else 'FAIL'}: decision over HTTP ≤ {TARGET_P95_MS} ms p95 at "
+              f"{r['plants']:,} plants: {h['p95_ms']:.3f} ms"]
+    return "\n".join(lines)
+
+
+def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(
+        description="Time the query machine's decisions over HTTP on oxigraph serve, with a "
+        "row of plants whose tasks are all finished.")
+    parser.add_argument("--quick", action="store_true",
+                        help=f"{QUICK_PLANTS} plants, 100 decisions (a smoke run)")
+    parser.add_argument("--plants", type=int, help=f"plants in the row (default {FULL_PLANTS:,})")
+    parser.add_argument("--load", choices=("bulk", "gsp"), default="bulk",
+                        help="bulk: the whole dataset in one POST to /store (default); gsp: one "
+                        "Graph Store Protocol POST per named graph")
+    parser.add_argument("--repeat", type=int, help="decisions timed (default 1000, quick 100)")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--markdown", type=Path, help="also write the report to this file")
+    parser.add_argument("--check", action="store_true", help="exit 1 if the target fails")
+    args = parser.parse_args(argv)
+    args.plants = args.plants or (QUICK_PLANTS if args.quick else FULL_PLANTS)
+    args.repeat = args.repeat or (100 if args.quick else 1000)
+    if args.plants < 1 or args.repeat < 1:
+        parser.error("--plants and --repeat must be positive")
+    return args
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parse_args(argv)
+    started = time.perf_counter()
+    result = run(args.plants, args.load, args.repeat, args.seed)
+    text = report(result) + f"\n\n({result['build_s']:.0f} s to build the row, " \
+        f"{time.perf_counter() - started:.0f} s in all)"
+    print(text)
+    if args.markdown:
+        args.markdown.write_text(text + "\n")
+    return 1 if args.check and result["http"]["p95_ms"] > TARGET_P95_MS else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
