@@ -375,3 +375,61 @@ def summary(reports: Sequence[Report]) -> dict[str, Any]:
                                   if v["status"] != "done" and v["changes"]["revision"]),
     }
 
+
+
+# --- the experiment's revisit table ----------------------------------------------------------
+
+REVISIT_DIR = Path(__file__).resolve().parent / "scenarios" / "revisits"
+"""The revisit scenarios that ship with hypograph (``hypograph experiment`` runs them all)."""
+
+
+def _one(job: tuple[str, int, int, str]) -> Report:
+    path, index, width, planner = job
+    return run_revisit(path, index, width=width, planner=planner)
+
+
+def run_revisit_table(out: Path, *, episodes: int | None = None, jobs: int = 2,
+                      width: int = 320, planner: str = DEFAULT_PLANNER) -> str:
+    """Run every shipped revisit scenario (``episodes`` each, default the scenario's), write
+    ``revisits.jsonl`` (one report per revisit), ``revisits.csv`` and ``revisits.md`` into
+    ``out``, and return the table as Markdown."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from sim.worker import start
+
+    files = sorted(REVISIT_DIR.glob("*.toml"))
+    work = [(str(f), i, width, planner) for f in files
+            for i in range(episodes or load_revisit(f).first.episodes)]
+    with ProcessPoolExecutor(max(1, jobs), initializer=start) as pool:
+        reports = list(pool.map(_one, work))
+    out.mkdir(parents=True, exist_ok=True)
+    with (out / "revisits.jsonl").open("w", encoding="utf-8") as stream:
+        for report in reports:
+            stream.write(json.dumps(report) + "\n")
+    by_scenario: dict[str, list[Report]] = {}
+    for report in reports:
+        by_scenario.setdefault(report["scenario"], []).append(report)
+    rows = [(name, summary(group)) for name, group in by_scenario.items()]
+    rows.append(("all", summary(reports)))
+    header = ["scenario", "revisits", "visits", "viewpoints first", "viewpoints later",
+              "later / first", "recall first", "recall later", "harvested found",
+              "new found", "lowering within 3 cm", "false", "undetermined",
+              "revisions from tasks not done"]
+
+    def cells(s: Mapping[str, Any]) -> list[str]:
+        return [str(s["revisits"]), str(s["visits"]), f"{s['first_viewpoints']:.1f}",
+                f"{s['later_viewpoints']:.1f}", f"{100 * s['ratio']:.0f} %",
+                f"{100 * s['first_recall']:.0f}", f"{100 * s['later_recall']:.0f}",
+                "{}/{}".format(*s["harvested"]), "{}/{}".format(*s["new"]),
+                "{}/{}".format(*s["lowered"]), str(s["false"]), str(s["undetermined"]),
+                str(s["revisions_not_done"])]
+
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join([name, *cells(s)]) + " |" for name, s in rows]
+    table = "\n".join(lines)
+    (out / "revisits.md").write_text(table + "\n", encoding="utf-8")
+    with (out / "revisits.csv").open("w", encoding="utf-8") as stream:
+        stream.write(",".join(h.replace(" ", "_").replace("/", "per") for h in header) + "\n")
+        for name, s in rows:
+            stream.write(",".join([name, *(c.replace(" %", "") for c in cells(s))]) + "\n")
+    return table
