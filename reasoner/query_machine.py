@@ -58,7 +58,7 @@ DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_dete
                     "select_looked_regions")
 SHOWN = ("refuted", "concluded", "associate", "done", "done_with", "undetermined", "continue",
          "next", "no_consistent", "cut_short", "chosen", "views", "score", "confirm", "weak", "unconfirmed",
-         "harvested", "scan_windows")
+         "harvested", "scan_windows", "disputed")
 """The atoms of ``decide.lp`` a decision record keeps (the rest follow from them)."""
 
 
@@ -186,6 +186,7 @@ class QueryMachine:
         self._options: dict[str, LookOption] = {}
         self._heights: dict[str, float] = {}
         self._matched: set[NamedNode] = set()
+        self._remeasured: set[str] = set()
 
     # --- facts ------------------------------------------------------------------------------
 
@@ -248,7 +249,8 @@ class QueryMachine:
             if self.planner == "infogain":
                 facts.append(fact("region_of", r.iri.value, r.execution.value))
                 if r.confirms is not None:
-                    facts.append(fact("confirm_look", r.execution.value))
+                    facts += [fact("confirm_look", r.execution.value),
+                              fact("aimed_at", r.confirms.value, r.execution.value)]
             if r.empty:
                 facts.append(fact("empty", r.iri.value, mm(r.z_min), mm(r.z_max)))
         return facts
@@ -391,6 +393,9 @@ class QueryMachine:
         confirms = d.get("confirm", 4)
         if confirms:
             s, det, t, h = confirms[0]
+            # a disputed detection that is not weak is measured anew (reobservation.lp)
+            self._remeasured = ({str(x) for (x,) in d.get("disputed", 1)}
+                                - {str(x) for (x,) in d.get("weak", 1)})
             request = confirm_request(self.wm, self.plant, self._skill(s), NamedNode(str(t)),
                                       NamedNode(str(det)), self._heights[str(det)],
                                       NamedNode(str(h)))
@@ -423,6 +428,8 @@ class QueryMachine:
         facts = [fact("reobserve_radius", mm(self.reobserve_radius))]
         if confirms is not None:
             facts.append(fact("confirming", confirms.value))
+            if confirms.value in self._remeasured:
+                facts.append(fact("remeasuring", confirms.value))
         facts += [fact("matched", d.value) for d in self._matched]
         facts += [fact("known", k.iri.value, *(mm(v) for v in k.position), k.tomatoes)
                   for k in known]

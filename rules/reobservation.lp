@@ -21,6 +21,8 @@
 %   new(D, X, Y, Z, N)        a detection D of the execution being written.
 %   reobserve_radius(R)       a new detection closer than R to an earlier one may re-observe it.
 %   confirming(K)             optional: the execution is a look aimed at confirming detection K.
+%   remeasuring(K)            optional: and K is not weak but disputed (quality.lp): hypotheses
+%                             disagree on it, and the look measures it from another side.
 %   matched(K)                optional: a hypothesis of the current family matches K to a truss
 %                             (without a family yet, every earlier detection counts as matched).
 %
@@ -29,8 +31,9 @@
 %                             size_share percent of the larger count.
 %   supersedes(D, K)          D is K seen better: of the new detections closer than
 %                             confirm_reach * R to a K being confirmed (a part of a truss has
-%                             its centre off the truss's) and with as many tomatoes as K or more, the
-%                             closest (ties: the first by name).
+%                             its centre off the truss's) and with as many tomatoes as K or more,
+%                             or, for a K being remeasured, of those K is near and of its size,
+%                             the closest (ties: the first by name).
 %   reobserves(D, K)          D is K seen again: of the matched earlier detections closer than R
 %                             and of the same size, the closest (ties: the first by name); never
 %                             a D that supersedes.
@@ -42,6 +45,7 @@
 #defined known/5.
 #defined new/5.
 #defined confirming/1.
+#defined remeasuring/1.
 #defined matched/1.
 
 any_matched :- matched(_).
@@ -59,6 +63,8 @@ farther(D, K) :- near(D, K, S), near(D, K2, S2), (S2, K2) < (S, K).
 better(D, K, S) :-
     new(D, X1, Y1, Z1, N1), known(K, X2, Y2, Z2, N2), confirming(K), reobserve_radius(R),
     S = (X1 - X2) ** 2 + (Y1 - Y2) ** 2 + (Z1 - Z2) ** 2, S < (confirm_reach * R) ** 2, N1 >= N2.
+% a disputed K measured again from elsewhere: the same truss, its new measurement stands
+better(D, K, S) :- near(D, K, S), remeasuring(K).
 not_best(D, K) :- better(D, K, S), better(D2, K, S2), (S2, D2) < (S, D).
 supersedes(D, K) :- better(D, K, _), not not_best(D, K).
 superseding(D) :- supersedes(D, _).

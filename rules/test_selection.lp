@@ -3,8 +3,10 @@
 %
 % The paper's planner (skill_plan.lp) looks at every truss missing under any possible hypothesis,
 % lowest first. This one scores each candidate test - a targeted look at the range one hypothesis
-% predicts for a missing truss, or at a weak detection that a hypothesis localises a truss by
-% (quality.lp), from one set of viewpoints - by the expected reduction of
+% predicts for a missing truss, or at a detection that is weak (a hypothesis localises a truss by
+% it) or disputed (one hypothesis matches it, another leaves it out: two complete matchings, say,
+% one of them with a neighbour's truss; quality.lp), from one set of viewpoints - by the expected
+% reduction of
 % uncertainty per unit of cost, and runs the best. Used when planner(infogain) is a fact; with
 % planner(paper) (or none) nothing here fires and skill_plan.lp chooses.
 %
@@ -20,7 +22,9 @@
 %    may be true; a test that would see it removes that bit with the probability of H, 1/N. A
 %    truss matched only to a weak detection is not known either: a look that confirms it removes
 %    that bit under each hypothesis that matches it so (and, seeing it under all of them, tells
-%    the hypotheses nothing apart).
+%    the hypotheses nothing apart). A look at a disputed detection measures it anew, from
+%    elsewhere: it splits the hypotheses that match it (K) from those that leave it out, as a
+%    look at a missing truss does (a new measurement that supersedes it may fit one no longer).
 % The gain is scaled by N and counted in centibits, so that it stays an integer:
 %     gain = N lg(N) - K lg(K) - (N-K) lg(N-K) + 100 M,   M = missing required trusses seen,
 % and a test C2 beats C when gain(C2) / cost(C2) > gain(C) / cost(C), compared as
@@ -43,7 +47,9 @@
 %   confirm_option(D, V, Cost)
 %                             geometry, from Python: a look aimed at detection D from viewpoint
 %                             set V costs Cost centiseconds.
-%   weak(D), checked(D)       from quality.lp.
+%   weak(D), confirmable(D), checked(D)
+%                             from quality.lp: D is weak, or weak or disputed (possible
+%                             hypotheses disagree on it), and was looked at again.
 %   found_in(D, E), region_of(R, E), view_set(R, V)
 %                             detection D was made by the look of execution E, whose region R
 %                             was seen from viewpoint set V: no confirming look from V again.
@@ -52,7 +58,7 @@
 %
 % Output
 %   candidate((S, H, T, V))   a test that may be run: a look at missing T of H,
-%   candidate((S, confirm(D), V))  or a look that confirms weak detection D.
+%   candidate((S, confirm(D), V))  or a look that confirms detection D, weak or disputed.
 %   gain(C, G), cost(C, K)    its score: G/K is the uncertainty it removes per unit of cost.
 %   chosen((S, H, T, V))      the test to run now: look with S at T of H from viewpoint set V.
 %   next(S, H, T), views(V)   the same, as the query machine reads it;
@@ -72,6 +78,7 @@
 #defined looked_from/3.
 #defined confirm_option/3.
 #defined weak/1.
+#defined confirmable/1.
 #defined checked/1.
 #defined skill/1.
 #defined capability/2.
@@ -89,8 +96,8 @@ region((S, H, T, V), Lo, Hi) :- candidate((S, H, T, V)), look_option(H, T, V, Lo
 cost((S, H, T, V), K) :- candidate((S, H, T, V)), look_option(H, T, V, _, _, K).
 
 candidate((S, confirm(D), V)) :-
-    infogain, skill(S), capability(S, targeted_look), weak(D), not checked(D), not waiting,
-    confirm_option(D, V, _), not found_from(D, V).
+    infogain, skill(S), capability(S, targeted_look), confirmable(D), not checked(D),
+    not waiting, confirm_option(D, V, _), not found_from(D, V).
 % the viewpoints that saw D weak would see it so again: a confirming look comes from elsewhere
 found_from(D, V) :- found_in(D, E), region_of(R, E), view_set(R, V).
 cost((S, confirm(D), V), K) :- candidate((S, confirm(D), V)), confirm_option(D, V, K).
@@ -104,13 +111,15 @@ sees(C, H2) :- sees(C, H2, _).
 open(N) :- infogain, N = #count{ H : possible(H) }.
 in_table :- open(N), lg(N, _).
 split(C, K) :- candidate(C), C = (_, _, _, _), K = #count{ H : sees(C, H) }.
-locates(C, M) :- candidate(C), M = #count{ H, T : sees(C, H, T), required(T) }.
+locates(C, M) :- candidate(C), C = (_, _, _, _), M = #count{ H, T : sees(C, H, T), required(T) }.
+% a confirmation sees D again under every hypothesis that matches it (and measures it anew: the
+% split), and localises its truss where D is weak: one location bit each
+split((S, confirm(D), V), K) :-
+    candidate((S, confirm(D), V)), K = #count{ H : assoc(H, D, _), possible(H) }.
+locates((S, confirm(D), V), M) :-
+    candidate((S, confirm(D), V)), M = #count{ H : assoc(H, D, T), possible(H), required(T), weak(D) }.
 gain(C, N * LN - K * LK - (N - K) * LR + 100 * M) :-
     split(C, K), locates(C, M), open(N), lg(N, LN), lg(K, LK), lg(N - K, LR).
-% a confirmation sees the truss under every hypothesis that matches D: one location bit each
-gain((S, confirm(D), V), 100 * M) :-
-    candidate((S, confirm(D), V)), in_table,
-    M = #count{ H : assoc(H, D, T), possible(H), required(T) }.
 
 informative(C) :- gain(C, G), G > 0.
 better(C2, C) :-

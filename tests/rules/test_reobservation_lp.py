@@ -52,6 +52,16 @@ CASES = [
     # the confirming look came from elsewhere, centred on it: as many tomatoes, a better centre
     pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). confirming(k1). new(d1, 870, 0, 630, 4).",
                  "supersedes(d1,k1)", id="as-many-tomatoes-seen-by-the-confirming-look-supersede"),
+    # a disputed detection measured again from another side: the new measurement stands
+    pytest.param(RADIUS + "known(k1, 970, -130, 680, 10). confirming(k1). remeasuring(k1). "
+                 "new(d1, 966, -140, 670, 8).",
+                 "supersedes(d1,k1)", id="a-disputed-detection-measured-again-is-superseded"),
+    pytest.param(RADIUS + "known(k1, 970, -130, 680, 10). confirming(k1). remeasuring(k1). "
+                 "new(d1, 966, -140, 610, 8).",
+                 "", id="a-remeasurement-beyond-the-radius-is-another-cluster"),
+    pytest.param(RADIUS + "known(k1, 970, -130, 680, 10). confirming(k1). remeasuring(k1). "
+                 "new(d1, 966, -140, 670, 3).",
+                 "", id="a-remeasurement-of-another-size-is-not-the-same-truss"),
     pytest.param(RADIUS + "known(k1, 870, 0, 600, 4). confirming(k1). new(d1, 870, 0, 650, 9). "
                  "new(d2, 870, 0, 610, 8).",
                  "supersedes(d2,k1)", id="the-closest-better-cluster-supersedes"),

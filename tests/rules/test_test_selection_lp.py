@@ -84,14 +84,14 @@ CASES = [
     ),
     pytest.param(
         # confirming the weak detection of t1 tells as much as finding t2, for less travel
-        ONE + "weak(d1). look_option(h1, t2, side(-50), 480, 720, 400). "
+        ONE + "weak(d1). confirmable(d1). look_option(h1, t2, side(-50), 480, 720, 400). "
               "confirm_option(d1, side(-50), 300). confirm_option(d1, arc, 700).",
         "chosen((look,confirm(d1),side(-50))) confirm(look,d1,t1,h1) views(side(-50)) "
         "skill_left score(100,300)",
         id="a-weak-detection-is-confirmed-like-any-other-test",
     ),
     pytest.param(
-        ONE + "weak(d1). checked(d1). look_option(h1, t2, side(-50), 480, 720, 400). "
+        ONE + "weak(d1). confirmable(d1). checked(d1). look_option(h1, t2, side(-50), 480, 720, 400). "
               "confirm_option(d1, side(-50), 300).",
         "chosen((look,h1,t2,side(-50))) next(look,h1,t2) views(side(-50)) skill_left "
         "score(100,400)",
@@ -99,11 +99,22 @@ CASES = [
     ),
     pytest.param(
         # d1 was seen weak from side(-50): that side would see it so again
-        ONE + "weak(d1). found_in(d1, look1). region_of(r1, look1). view_set(r1, side(-50)). "
+        ONE + "weak(d1). confirmable(d1). found_in(d1, look1). region_of(r1, look1). view_set(r1, side(-50)). "
               "confirm_option(d1, side(-50), 300). confirm_option(d1, side(50), 600).",
         "chosen((look,confirm(d1),side(50))) confirm(look,d1,t1,h1) views(side(50)) "
         "skill_left score(100,600)",
         id="a-weak-detection-is-confirmed-from-other-viewpoints-than-found-it",
+    ),
+    pytest.param(
+        # two complete matchings that disagree on d3 and d4: measuring either again may tell
+        # them apart (gain 2 lg 2 - lg 1 - lg 1 = 200); d3's look is the cheaper
+        PLANT + "possible(h1). possible(h2). assoc(h1, d1, t1). assoc(h1, d2, t2). "
+                "assoc(h1, d3, t3). assoc(h2, d1, t1). assoc(h2, d2, t2). assoc(h2, d4, t3). "
+                "confirmable(d3). confirmable(d4). confirm_option(d3, side(-50), 200). "
+                "confirm_option(d4, side(-50), 300).",
+        "chosen((look,confirm(d3),side(-50))) confirm(look,d3,t3,h1) views(side(-50)) "
+        "skill_left score(200,200)",
+        id="a-disputed-detection-measured-again-splits-the-matchings",
     ),
     pytest.param(
         ONE + "done. look_option(h1, t2, side(-50), 480, 720, 400).",

@@ -4,14 +4,21 @@ sampled ground truth; what the planner chose is recorded in the world model."""
 from __future__ import annotations
 
 import math
+import shutil
+from pathlib import Path
 
 import pytest
 
+from reasoner.resources import rules_dir
 from reasoner.world_model import WorldModel, open_world_model
 from sim.run import run_episode
 from sim.scenario import find_scenario, load_scenario
+from tools.rule_mutation import OFF, mutants_of
 
 WIDTH = 320
+TWO_MATCHINGS = ("situation_3_2", 5)
+"""An episode whose scan leaves two complete matchings: the neighbour's truss, inside the radial
+range as the front view measures it, could be truss 1."""
 
 
 def _localised(report: dict, scenario: str, episode: int) -> bool:
@@ -73,3 +80,23 @@ def test_an_unknown_planner_is_refused() -> None:
 
     with pytest.raises(InputError, match="planner 'greedy'"):
         QueryMachine(WorldModel(), "three_truss", {}, planner="greedy")
+
+
+def test_two_complete_matchings_are_told_apart_by_measuring_the_disputed_cluster_again() -> None:
+    report = run_episode(*TWO_MATCHINGS, width=WIDTH, planner="infogain")
+    assert report["status"] == "done" and _localised(report, *TWO_MATCHINGS), report["evaluation"]
+    looks = [s for s in report["skills"] if s["skill"] == "B"]
+    assert len(looks) == 1 and looks[0]["viewpoints"] == 1
+
+
+def test_without_disputed_detections_the_same_episode_ends_undetermined(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    folder = tmp_path / "rules"
+    shutil.copytree(rules_dir(), folder)
+    monkeypatch.setenv("HYPOGRAPH_RULES", str(folder))
+    path = folder / "quality.lp"
+    while todo := [m for m in mutants_of(path) if m.mutation == "neutralise"
+                   and m.rule.startswith("disputed(") and OFF not in m.rule]:
+        path.write_text(todo[0].text, encoding="utf-8")
+    report = run_episode(*TWO_MATCHINGS, width=WIDTH, planner="infogain")
+    assert report["status"] == "undetermined"
