@@ -94,6 +94,10 @@ def task_report(wm: WorldModel, task: NamedNode) -> Report:
                                   "reason": abandoned.reason,
                                   "by_task": None if abandoned.ender is None
                                   else abandoned.ender.value}
+    revised = wm.task_revision(task)
+    if revised is not None:  # a revisited plant: what the conclusion changed in its instance graph
+        extra["revision"] = {"revision": revised[0].value, "number": revised[1],
+                             "changes": revised[2]}
     viewpoints = sum(e.reached for e in executions)
     metres = travel(wm.camera_path(task))
     return {
@@ -150,6 +154,13 @@ def format_body(report: Report) -> list[str]:
         lines.append(f"conclusion: {short(report['conclusion']['hypothesis'])}: {trusses}")
     else:
         lines.append(f"conclusion: none (status {report['status']})")
+    if "revision" in report:
+        r = report["revision"]
+        words = {"Harvest": "harvested", "NewTruss": "new", "Lowering": "lowered"}
+        said = [f"{words.get(c['change'], c['change'])} "
+                + (local_name(c["truss"]) if "truss" in c else f"{c['offset']:.3f} m")
+                for c in r["changes"]]
+        lines.append(f"changes (instance revision {r['number']}): {'; '.join(said) or 'none'}")
     if "abandoned" in report:
         a = report["abandoned"]
         start = f", when task {a['by_task']} started" if a["by_task"] else ""

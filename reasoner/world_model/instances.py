@@ -51,7 +51,7 @@ from reasoner.vocabulary import (
     plant_iri,
 )
 from reasoner.world_model.frames import Frames
-from reasoner.world_model.hypotheses import Hypotheses
+from reasoner.world_model.hypotheses import Hypotheses, conclusion_iri
 from reasoner.world_model.measurements import Measurements
 from reasoner.world_model.terms import integer, node, optional_node, real, text
 from skills.types import Vec3
@@ -263,6 +263,25 @@ class Instances(Hypotheses, Measurements, Frames):
                  local_name(node(r, "truss")) if "truss" in r else None,
                  real(r, "offset") if "offset" in r else None) for r in rows]
 
+    def task_revision(self, task: NamedNode) -> tuple[NamedNode, int, list[dict[str, object]]] | None:
+        """The revision ``task``'s conclusion became (its IRI, number and the changes it
+        recorded: ``{"change": "Harvest", "truss": IRI}``, ``{"change": "Lowering", "offset":
+        m}``), or None if it became none."""
+        rows = self.select("select_task_revision", {"conclusion": conclusion_iri(task)})
+        if not rows:
+            return None
+        changes: list[dict[str, object]] = []
+        for r in rows:
+            if "change" not in r:
+                continue
+            entry: dict[str, object] = {"change": local_name(node(r, "change"))}
+            if "truss" in r:
+                entry["truss"] = node(r, "truss").value
+            if "offset" in r:
+                entry["offset"] = round(real(r, "offset"), 4)
+            changes.append(entry)
+        return node(rows[0], "revision"), integer(rows[0], "n"), changes
+
     # --- the trusses of the next task -------------------------------------------------------
 
     def _view(self, plant: str) -> _View | None:
@@ -379,7 +398,7 @@ class Instances(Hypotheses, Measurements, Frames):
         changes = self.changes(plant, known, measured)
         number = 1 if current is None else current.number + 1
         quads = revision_quads(
-            plant, number, conclusion=NamedNode(f"{task.value}/conclusion"),
+            plant, number, conclusion=conclusion_iri(task),
             previous=None if current is None else current.iri, visited=when,
             stem=self.stem(plant), frame=self._frame(plant), trusses=measured, changes=changes)
         self._check(plant, quads, measured, changes)

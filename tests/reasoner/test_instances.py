@@ -5,20 +5,23 @@ found, recorded and queried."""
 from __future__ import annotations
 
 import datetime as dt
+from pathlib import Path
 
 import pytest
-from pyoxigraph import NamedNode
+from pyoxigraph import Literal, NamedNode
 
 from reasoner.errors import ValidationError
 from reasoner.query_machine import QueryMachine, TaskOutcome
+from reasoner.report import format_body, task_report
 from reasoner.validation import shacl_violations
-from reasoner.vocabulary import instance_graph, plant_base, plant_iri
+from reasoner.vocabulary import instance_graph, local_name, plant_base, plant_iri
 from reasoner.world_model import WorldModel
 from reasoner.world_model.instances import Changes, KnownTruss, RevisionOutcome, revision_quads
 from tests.reasoner.fake_world import FakeTruss, FakeWorld
 
 PLANT = "three_truss"
 FIRST = dt.datetime(2026, 3, 2, 8, 0, tzinfo=dt.UTC)
+EXAMPLES = Path(__file__).parents[2] / "examples"
 
 
 def _truss(name: str) -> str:
@@ -137,3 +140,37 @@ def test_the_plants_whose_model_was_corrected(memory_wm: WorldModel) -> None:
     rows = memory_wm.select("select_corrected_plants")
     assert [(r["plant"].value, int(r["revisions"].value), int(r["changes"].value))
             for r in rows] == [(plant_iri(PLANT).value, 2, 1)]
+
+
+def _example(wm: WorldModel, name: str, **inputs: Literal | NamedNode) -> list[dict[str, str]]:
+    _, rows = wm.run_query((EXAMPLES / f"{name}.rq").read_text(), inputs)
+    return [{k: local_name(v.value) if isinstance(v, NamedNode) else v.value
+             for k, v in row.items()} for row in rows]
+
+
+def test_the_shipped_queries_of_a_revisited_plant(memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    _visit(memory_wm, _plant(0.31, 0.53, 0.75), 3)
+    _visit(memory_wm, _plant(0.48, 0.70, 0.92), 7)
+    plant = plant_iri(PLANT)
+    history = _example(memory_wm, "truss_history", plant=plant,
+                       truss=NamedNode(_truss("truss1")))
+    assert [(r["n"], round(float(r["z"]), 2) if "z" in r else r["change"]) for r in history] == [
+        ("1", 0.36), ("2", 0.31), ("3", "Harvest")]
+    since = _example(memory_wm, "changes_since", plant=plant,
+                     since=Literal("2026-03-06T00:00:00Z"))
+    assert [(r["n"], r["change"], r.get("truss")) for r in since] == [
+        ("3", "Harvest", "truss1"), ("3", "Lowering", None), ("3", "NewTruss", "truss4")]
+    (corrected,) = _example(memory_wm, "corrected_plants")
+    assert (corrected["revisions"], corrected["changes"]) == ("3", "4")
+
+
+def test_the_report_of_a_visit_names_what_it_changed(memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    outcome, _ = _visit(memory_wm, _plant(0.53, 0.75, 0.97), 4)
+    report = task_report(memory_wm, outcome.task)
+    assert report["revision"]["number"] == 2
+    assert [c["change"] for c in report["revision"]["changes"]] == [
+        "Harvest", "Lowering", "NewTruss"]
+    assert "changes (instance revision 2): harvested truss1; lowered 0.050 m; new truss4" in \
+        format_body(report)
