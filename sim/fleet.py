@@ -92,6 +92,7 @@ class FleetResult:
     triples: int
     graphs: int
     lost_claims: int = 0
+    released_claims: int = 0
     reclaims: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
 
@@ -175,6 +176,9 @@ def robot_main(index: int, robots: int, endpoint: str, run: NamedNode, row: RowS
     Tells the fleet on ``messages`` each plant it finished, each claim it lost, and an error
     that stopped it (then exits non-zero: its claim goes stale and another robot reclaims it).
     """
+    from sim import worker
+
+    worker.start()  # one rig for all of this robot's visits, as an experiment's worker has
     if work is None:
         from sim.row import work_plant
 
@@ -271,7 +275,7 @@ def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
             process.start()
         plants: list[dict[str, Any]] = []
         errors: list[str] = []
-        counts = {"lost": 0, "reclaimed": 0}
+        counts = {"lost": 0, "released": 0, "reclaimed": 0}
         while True:
             try:
                 kind, index, content = messages.get(timeout=0.2)
@@ -300,13 +304,15 @@ def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
         finished = {t.plant for t in tasks if t.finished}
         missing = [p.name for p in row.plants if plant_iri(p.name) not in finished]
         if missing:
-            why = errors[0] if errors else "no robot reported an error"
+            why = errors[0] if errors else "no robot said why (exit codes " + ", ".join(
+                str(p.exitcode) for p in processes) + ")"
             raise HypographError(f"the robots stopped with {len(missing)} plant(s) unfinished "
                                  f"({', '.join(missing)}): {why}")
         return FleetResult(row, robots, endpoint, run, seconds, plants, tasks,
                            [p.exitcode for p in processes], errors, wm.quad_count(),
                            len(wm.graphs()), lost_claims=counts["lost"],
-                           reclaims=counts["reclaimed"], extra={"episode": options.episode})
+                           released_claims=counts["released"], reclaims=counts["reclaimed"],
+                           extra={"episode": options.episode})
 
 
 def _progress(total: int) -> Callable[[str, int, Any], None]:

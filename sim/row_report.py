@@ -106,7 +106,8 @@ def row_report(result: FleetResult) -> Report:
         "world_model": {"triples": result.triples, "graphs": result.graphs},
         "decision_latency": _latency(samples),
         "writes": _writes(result, by_task),
-        "claims": {"lost": result.lost_claims, "reclaimed": result.reclaims},
+        "claims": {"lost": result.lost_claims, "released": result.released_claims,
+                   "reclaimed": result.reclaims},
         "per_robot": [{"robot": i, "plants": worked[i], "exit": code}
                       for i, code in enumerate(result.exits, start=1)],
     }
@@ -137,7 +138,8 @@ def format_row_report(report: Report) -> str:
         f"writes: {w['tasks']} tasks ({w['unfinished_tasks']} unfinished), {w['lost']} lost, "
         f"{w['duplicated']} duplicated",
         f"claims: {report['claims']['lost']} lost to another robot, "
-        f"{report['claims']['reclaimed']} reclaimed; per robot: " + ", ".join(
+        f"{report['claims']['released']} released, {report['claims']['reclaimed']} reclaimed; "
+        "per robot: " + ", ".join(
             f"robot {r['robot']} {r['plants']} plant(s)"
             + ("" if r["exit"] == 0 else f" (exit {r['exit']})") for r in report["per_robot"]),
     ]

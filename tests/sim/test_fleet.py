@@ -12,6 +12,7 @@ import signal
 from pathlib import Path
 from typing import Any
 
+import jsonschema
 import pytest
 from pyoxigraph import NamedNode
 
@@ -28,6 +29,8 @@ from sim.server import OxigraphServer, answers, free_port
 
 ROWS = Path(__file__).resolve().parents[2] / "sim" / "scenarios" / "rows"
 ROW_6 = ROWS / "row_6.toml"
+SCHEMA = json.loads((Path(__file__).resolve().parents[2] / "docs" / "row_report.schema.json")
+                    .read_text(encoding="utf-8"))
 
 _visits = {"count": 0}
 
@@ -51,6 +54,7 @@ def test_two_robots_on_six_plants_finish_every_plant_exactly_once(
                  "--json"]) == 0
     out, err = capsys.readouterr()
     report = json.loads(out)
+    jsonschema.validate(report, SCHEMA)
     names = [p.name for p in load_row(ROW_6).plants]
     assert [p["plant"] for p in report["plants"]] == names
     assert all(p["status"] in ("done", "undetermined") and p["task"] for p in report["plants"])
@@ -121,7 +125,9 @@ def test_the_writes_check_finds_a_lost_and_a_duplicated_write() -> None:
     tasks[1] = RowTask(tasks[1].task, tasks[1].plant, tasks[1].robot, 3, 3, 1, 1)  # one extra
     tasks.append(RowTask(NamedNode("https://example.org/task/again"), tasks[2].plant,
                          tasks[2].robot, 1, 1, 1, 1))  # plant 3 finished twice, unreported
-    writes = row_report(_result(plants, tasks))["writes"]
+    report = row_report(_result(plants, tasks))
+    jsonschema.validate(report, SCHEMA)
+    writes = report["writes"]
     assert writes["plants_worked_twice"] == [names[2]]
     assert [(m["plant"], m["what"], m["report"], m["world_model"]) for m in writes["mismatches"]] \
         == [(names[0], "executions", 3, 2), (names[1], "families", 2, 3),
