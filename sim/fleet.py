@@ -25,7 +25,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -94,7 +94,7 @@ class FleetResult:
     lost_claims: int = 0
     released_claims: int = 0
     reclaims: int = 0
-    extra: dict[str, Any] = field(default_factory=dict)
+    episode: int = 0
 
 
 def robot_iri(run: NamedNode, index: int) -> NamedNode:
@@ -312,7 +312,7 @@ def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
                            [p.exitcode for p in processes], errors, wm.quad_count(),
                            len(wm.graphs()), lost_claims=counts["lost"],
                            released_claims=counts["released"], reclaims=counts["reclaimed"],
-                           extra={"episode": options.episode})
+                           episode=options.episode)
 
 
 def _progress(total: int) -> Callable[[str, int, Any], None]:

@@ -90,7 +90,7 @@ def row_report(result: FleetResult) -> Report:
     samples = [x for s in result.plants for x in s["decision_seconds"]]
     worked = Counter(s["robot"] for s in result.plants if s["task"] in finished)
     return {
-        "row": result.row.name, "episode": result.extra.get("episode"),
+        "row": result.row.name, "episode": result.episode,
         "robots": result.robots, "endpoint": result.endpoint, "run": result.run.value,
         "plants": plants,
         "totals": {
