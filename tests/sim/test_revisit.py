@@ -1,0 +1,90 @@
+"""Revisit scenarios: parsed with one clear line per mistake, and each visit's plant built from
+the one before (the truth follows the plant: lowered, harvested, new)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from reasoner.errors import ScenarioError
+from sim.revisit import REVISIT_DIR, load_revisit, visits
+
+HEAD = """name = "r"
+prior = "three_truss"
+episodes = 1
+seed = 7
+[plant]
+position = [0.95, 0.0]
+stem_height = 1.4
+[[truss]]
+model = "truss1"
+height = 0.35
+[[truss]]
+model = "truss2"
+height = 0.57
+[[truss]]
+model = "truss3"
+height = 0.79
+"""
+
+
+def _file(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "revisit.toml"
+    path.write_text(HEAD + text, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    pytest.param("", "needs [[visit]] tables", id="no-visit"),
+    pytest.param("[[visit]]\nlowered = 0.05\n", "[[visit]] #2: missing key 'days'",
+                 id="no-days"),
+    pytest.param("[[visit]]\ndays = 0\n", "[[visit]] #2: key 'days' must be positive",
+                 id="no-time-between-visits"),
+    pytest.param("[[visit]]\ndays = 3\nlowered = [0.08, 0.04]\n",
+                 "[[visit]] #2: key 'lowered': range low 0.08 > high 0.04", id="upside-down"),
+    pytest.param("[[visit]]\ndays = 3\nharvested = [\"truss9\"]\n",
+                 "harvested = 'truss9' names no truss the plant has then", id="unknown-harvest"),
+    pytest.param("[[visit]]\ndays = 3\nharvested = [\"truss1\"]\n[[visit]]\ndays = 3\n"
+                 "harvested = [\"truss1\"]\n",
+                 "[[visit]] #3: harvested = 'truss1' names no truss", id="harvested-twice"),
+    pytest.param("[[visit]]\ndays = 3\nnew = [{ above = \"truss3\" }]\n",
+                 "[[visit]] #2: new #1: missing key 'spacing'", id="new-without-spacing"),
+    pytest.param("[[visit]]\ndays = 3\ncolour = \"red\"\n",
+                 "[[visit]] #2: unknown key 'colour'", id="unknown-key"),
+    pytest.param("[[visit]]\ndays = 3\n[[visit.leaf]]\noccludes = \"truss4\"\n",
+                 "[[visit]] #2 [[visit.leaf]] #1: occludes = 'truss4' names no truss",
+                 id="leaf-before-the-new-truss-exists"),
+])
+def test_a_bad_revisit_scenario_fails_in_one_line_naming_file_and_key(
+        tmp_path: Path, text: str, message: str) -> None:
+    path = _file(tmp_path, text)
+    with pytest.raises(ScenarioError) as error:
+        load_revisit(path)
+    assert str(path) in str(error.value) and message in str(error.value)
+    assert "\n" not in str(error.value)
+
+
+def test_the_plant_is_lowered_harvested_and_grows_from_visit_to_visit(tmp_path: Path) -> None:
+    path = _file(tmp_path, "[[visit]]\ndays = 3\nlowered = 0.05\n"
+                           "[[visit]]\ndays = 4\nlowered = 0.04\nharvested = [\"truss1\"]\n"
+                           "new = [{ above = \"truss3\", spacing = 0.22 }]\n"
+                           "[[visit.leaf]]\noccludes = \"truss4\"\n")
+    first, second, third = visits(load_revisit(path))
+    heights = [{t.model: round(t.height, 3) for t in v.episode.trusses}
+               for v in (first, second, third)]
+    assert heights == [{"truss1": 0.35, "truss2": 0.57, "truss3": 0.79},
+                       {"truss1": 0.30, "truss2": 0.52, "truss3": 0.74},
+                       {"truss2": 0.48, "truss3": 0.70, "truss4": 0.92}]
+    # the same tomatoes, moved down with their truss
+    before, after = first.episode.truss("truss2"), second.episode.truss("truss2")
+    assert [round(b.center[2] - a.center[2], 6) for b, a in
+            zip(before.tomatoes, after.tomatoes, strict=True)] == [0.05] * len(before.tomatoes)
+    assert (third.harvested, third.new, third.lowered) == (("truss1",), ("truss4",), 0.04)
+    assert [leaf.occludes for leaf in third.episode.leaves] == ["truss4"]
+
+
+def test_the_shipped_revisit_scenarios_parse() -> None:
+    shipped = sorted(REVISIT_DIR.glob("*.toml"))
+    assert [load_revisit(p).name for p in shipped] == ["R4", "R3"]
+    assert [len(load_revisit(p).visits) + 1 for p in shipped] == [4, 5]
