@@ -10,15 +10,19 @@ from __future__ import annotations
 import multiprocessing
 import time
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import pytest
 from pyoxigraph import Literal, NamedNode, Quad
 
 from reasoner.assignment import assign, try_claim
+from reasoner.store import Row
 from reasoner.vocabulary import XSD_DATETIME, plant_iri
 from reasoner.world_model import WorldModel
 from reasoner.world_model.claims import ClaimBoard, claim_quads, heartbeat_quads, start_run
+from reasoner.world_model.hypotheses import conclusion_quads
+from reasoner.world_model.terms import now
 
 R1 = NamedNode("https://example.org/robot/1")
 R2 = NamedNode("https://example.org/robot/2")
@@ -91,6 +95,39 @@ def test_a_plant_is_finished_by_a_task_of_the_run_that_ended(wm: WorldModel) -> 
     tasks = {t.task: t for t in board.tasks()}
     assert set(tasks) == {done, undetermined, running}
     assert [tasks[t].finished for t in (done, undetermined, running)] == [1, 1, 0]
+
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "rows" / "plants_not_concluded.rq"
+
+
+def test_the_example_query_lists_the_plants_not_yet_concluded_and_who_claimed_them() -> None:
+    wm = WorldModel()
+    for name in ("p1", "p2", "p3", "p4", "p5"):
+        wm.load_plant("three_truss", name)
+    board = ClaimBoard(wm, start_run(wm, "test row"), R1)
+    for name in ("p1", "p2", "p5"):
+        board.claim(name)
+    wm.start_task("p1", owner=R1)  # still running
+    undetermined = wm.start_task("p2", owner=R1)
+    wm.write_decision(undetermined, rule_files=[], atoms=["undetermined"], queries=[],
+                      status="undetermined")
+    wm.abandon(wm.start_task("p4", owner=R2), "its run stopped")
+    concluded = wm.start_task("p5", owner=R1)
+    wm.insert(conclusion_quads(concluded, NamedNode(f"{concluded.value}/family/1/hypothesis/1"),
+                               {}, now()))
+    _, rows = wm.run_query(EXAMPLE.read_text(), default_graph=wm.graphs(),
+                           named_graphs=wm.graphs())
+    def value(row: Row, key: str) -> str:
+        term = row.get(key)  # an empty GROUP_CONCAT may come back unbound
+        return term.value if isinstance(term, Literal) else ""
+
+    assert [(r["plant"], int(value(r, "tasks")), value(r, "states"), value(r, "claimedBy"))
+            for r in rows] == [
+        (plant_iri("p1"), 1, "running", R1.value),
+        (plant_iri("p2"), 1, "undetermined", R1.value),
+        (plant_iri("p3"), 0, "", ""),
+        (plant_iri("p4"), 1, "abandoned", ""),
+    ]
 
 
 # --- racing on a shared server ---------------------------------------------------------------
