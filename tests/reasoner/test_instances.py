@@ -75,18 +75,21 @@ def test_a_lowered_plant_is_one_shared_offset_and_revises_the_revision_before(
 
 
 def test_harvested_below_and_new_on_top_are_found_recorded_and_no_longer_required(
-        memory_wm: WorldModel) -> None:
-    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+        any_wm: WorldModel) -> None:
+    wm = any_wm  # on the embedded store and on an endpoint alike
+    wm.load_plant(PLANT)
+    wm.set_plant_pose(PLANT, [0.95, 0.0])
+    _visit(wm, _plant(0.36, 0.58, 0.80), 0)
     # truss1 harvested, a new truss set 0.22 m above truss3, everything 0.05 m lower
-    outcome, revision = _visit(memory_wm, _plant(0.53, 0.75, 0.97), 4)
+    outcome, revision = _visit(wm, _plant(0.53, 0.75, 0.97), 4)
     assert outcome.status == "done"
     assert [t.value for t in revision.changes.harvested] == [_truss("truss1")]
     assert [t.value for t in revision.changes.new] == [_truss("truss4")]
-    assert [t.value for t in memory_wm.required_trusses(PLANT)] == [
+    assert [t.value for t in wm.required_trusses(PLANT)] == [
         _truss("truss2"), _truss("truss3"), _truss("truss4")]
-    history = memory_wm.truss_history(PLANT, NamedNode(_truss("truss1")))
+    history = wm.truss_history(PLANT, NamedNode(_truss("truss1")))
     assert [(n, change) for n, _, _, change in history] == [(1, None), (2, "Harvest")]
-    since = memory_wm.changes_since(PLANT, FIRST + dt.timedelta(days=1))
+    since = wm.changes_since(PLANT, FIRST + dt.timedelta(days=1))
     assert [(n, kind, truss) for n, _, kind, truss, _ in since] == [
         (2, "Harvest", "truss1"), (2, "Lowering", None), (2, "NewTruss", "truss4")]
 
