@@ -8,7 +8,7 @@
     hypograph report [--store P | --endpoint URL] [--task IRI] [--json] [--html FILE]   its report
     hypograph graph [--store P | --endpoint URL] [--task IRI] [--out FILE.svg|.png|.html|.dot]
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
-    hypograph experiment [--situations …] [--episodes N] [--jobs J] [--out DIR]
+    hypograph experiment [--situations …] [--episodes N] [--jobs J | --scheduler ADDR] [--out DIR]
     hypograph revisit --scenario FILE [--store P] [--json]                one plant, visit by visit
     hypograph row --scenario FILE --robots R [--endpoint URL] [--json]   robots on a row
     hypograph rules FILE.lp… [clingo options]                             the stock clingo
@@ -633,6 +633,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="episodes per situation (default: the paper's numbers of tests)")
     p.add_argument("--jobs", type=_natural("", least=1), default=2, metavar="J",
                    help="episodes run in parallel, one process each")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the episodes on the Dask cluster of this scheduler "
+                        "(tcp://HOST:8786) instead of --jobs local processes")
     p.add_argument("--out", default="results", metavar="DIR",
                    help="folder for episodes.jsonl, table1.md/.csv and the figures")
     p.add_argument("--quick", action="store_true", help="3 episodes per situation, small images")

@@ -18,7 +18,7 @@ import math
 import sys
 import time
 from collections.abc import Iterable, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import Future, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -284,10 +284,10 @@ def _select(situations: str | None) -> list[tuple[str, Path, int]]:
 def run_experiment(
     out: Path, *, situations: str | None = None, episodes: int | None = None, jobs: int = 2,
     width: int = 320, progress: bool = True, split_merged: bool = True,
-    planner: str = DEFAULT_PLANNER,
+    planner: str = DEFAULT_PLANNER, scheduler: str | None = None,
 ) -> list[Row]:
-    """Run (or resume) the experiment into ``out`` and write its tables and figures."""
-    out.mkdir(parents=True, exist_ok=True)
+    """Run (or resume) the experiment into ``out`` and write its tables and figures; the
+    episodes run in ``jobs`` local processes, or on the Dask cluster of ``scheduler``."""
     log = out / "episodes.jsonl"
     selected = _select(situations)
     done = read_episodes(log)
@@ -295,27 +295,30 @@ def run_experiment(
             if "error" in done.get((name, i), {"error": ""})]
     start = time.perf_counter()
     if todo:
-        from sim import worker  # each worker keeps one rig for its episodes
+        from sim.parallel import episode_executor  # each worker keeps one rig for its episodes
 
-        with ProcessPoolExecutor(max_workers=max(1, jobs), initializer=worker.start) as pool, \
-                log.open("a") as sink, tqdm(
-            total=len(todo), desc="episodes", unit="ep", disable=not progress, file=sys.stderr
-        ) as bar:
-            futures: dict[Future[Report], tuple[str, int]] = {
-                pool.submit(run_one, path, i, width, split_merged, planner): (name, i)
-                for name, path, i in todo}
-            for future in as_completed(futures):
-                report = future.result()
-                sink.write(json.dumps(report) + "\n")
-                sink.flush()
-                done[(str(report["scenario"]), int(report["episode"]))] = report
-                bar.set_postfix_str(f"{report['scenario']}#{report['episode']}", refresh=False)
-                bar.update()
+        with episode_executor(jobs, scheduler) as pool:  # a cluster that is not there: no files
+            out.mkdir(parents=True, exist_ok=True)
+            with log.open("a") as sink, tqdm(total=len(todo), desc="episodes", unit="ep",
+                                             disable=not progress, file=sys.stderr) as bar:
+                futures: dict[Future[Report], tuple[str, int]] = {
+                    pool.submit(run_one, path, i, width, split_merged, planner): (name, i)
+                    for name, path, i in todo}
+                for future in as_completed(futures):
+                    report = future.result()
+                    sink.write(json.dumps(report) + "\n")
+                    sink.flush()
+                    done[(str(report["scenario"]), int(report["episode"]))] = report
+                    bar.set_postfix_str(f"{report['scenario']}#{report['episode']}",
+                                        refresh=False)
+                    bar.update()
+    out.mkdir(parents=True, exist_ok=True)
     rows = [summarise(name, [done[(name, i)] for i in range(episodes or n) if (name, i) in done])
             for name, _, n in selected]
     write_outputs(out, rows)
     (out / "run.json").write_text(json.dumps({
         "episodes_run": len(todo), "seconds": round(time.perf_counter() - start, 1), "jobs": jobs,
+        "scheduler": scheduler,
         "width": width, "split_merged": split_merged, "planner": planner}, indent=2))
     return rows
 
@@ -349,7 +352,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             folder = Path(args.out) / planner if len(planners) > 1 else Path(args.out)
             by_planner[planner] = run_experiment(
                 folder, situations=args.situations, episodes=episodes, jobs=args.jobs,
-                width=width, split_merged=not args.design_time_perception, planner=planner)
+                width=width, split_merged=not args.design_time_perception, planner=planner,
+                scheduler=args.scheduler)
         if len(planners) > 1:
             from sim.comparison import write_comparison
 
