@@ -3,8 +3,9 @@
 Runs ``hypograph row``'s job (:func:`sim.fleet.run_fleet`) on the same row and episode with one
 robot and then with two, each run on its own ``oxigraph serve`` started for it, and prints one
 line per run (plants per minute, outcomes, lost and duplicated writes, decision latency over
-HTTP) and the throughput ratio. The machine's load average is printed beside: the robots are
-CPU-bound (rendering), so other work on the machine lowers the ratio.
+HTTP) and the throughput ratio. The machine's load average before each run and the cores the
+run used on average (CPU seconds of the robots and the server over the wall time) are printed
+beside: the robots are CPU-bound (rendering), so other work on the machine lowers the ratio.
 
     python bench/fleet.py [--row sim/scenarios/rows/row_20.toml] [--width 320] [--robots 1,2]
     python bench/fleet.py --quick                 # CI smoke: the 6-plant row, small images
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import sys
 from pathlib import Path
 
@@ -30,6 +32,12 @@ from sim.row_scenario import load_row
 
 ROWS = Path(__file__).resolve().parents[1] / "sim" / "scenarios" / "rows"
 TARGET_RATIO = 1.6
+
+
+def _children_cpu() -> float:
+    """CPU seconds of this process's finished children (the robots, the server)."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -48,19 +56,21 @@ def main(argv: list[str] | None = None) -> int:
     print(f"row {row.name}, episode {args.episode}: {len(row.plants)} plants, {args.width} px, "
           f"planner {args.planner}, {os.cpu_count()} cores\n")
     print("| robots | s | plants/min | true % | lost | duplicated | decisions "
-          "| latency median ms | p95 ms | load before |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "| latency median ms | p95 ms | load before | cores used |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     throughput: dict[int, float] = {}
     clean = True
     for robots in (int(n) for n in args.robots.split(",")):
         load = os.getloadavg()[0]
+        before = _children_cpu()
         report = row_report(run_fleet(row, robots, None, options))
+        cores = (_children_cpu() - before) / report["throughput"]["seconds"]
         t, w, lat = report["totals"], report["writes"], report["decision_latency"]
         throughput[robots] = report["throughput"]["plants_per_minute"]
         clean = clean and w["lost"] == w["duplicated"] == 0
         print(f"| {robots} | {report['throughput']['seconds']} | {throughput[robots]} "
               f"| {t['true_percent']} | {w['lost']} | {w['duplicated']} | {lat['decisions']} "
-              f"| {lat['median_ms']} | {lat['p95_ms']} | {load:.1f} |")
+              f"| {lat['median_ms']} | {lat['p95_ms']} | {load:.1f} | {cores:.2f} |")
     print(f"\nwrites: {'PASS' if clean else 'FAIL'} (zero lost or duplicated)")
     if 1 in throughput and 2 in throughput:
         ratio = throughput[2] / throughput[1]

@@ -271,34 +271,17 @@ def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
                                      args=(i, robots, endpoint, run, row, options, work, messages))
                      for i in range(1, robots + 1)]
         started = time.perf_counter()
-        for process in processes:
-            process.start()
-        plants: list[dict[str, Any]] = []
-        errors: list[str] = []
-        counts = {"lost": 0, "released": 0, "reclaimed": 0}
-        while True:
-            try:
-                kind, index, content = messages.get(timeout=0.2)
-            except queue.Empty:
-                if all(not p.is_alive() for p in processes):
-                    break
-                if options.deadline is not None and \
-                        time.perf_counter() - started > options.deadline:
-                    for process in processes:
-                        process.kill()
-                    errors.insert(0, f"the row was not finished within {options.deadline} s")
-                continue
-            if kind == "finished":
-                plants.append(content)
-            elif kind == "error":
-                errors.append(content)
-            elif kind in counts:
-                counts[kind] += 1
-            if on_message is not None:
-                on_message(kind, index, content)
+        try:
+            for process in processes:
+                process.start()
+            relayed = _relay(processes, messages, started, options.deadline, on_message)
+        finally:  # e.g. interrupted: no robot outlives the run
+            for process in (p for p in processes if p.pid is not None):
+                if process.is_alive():
+                    process.kill()
+                process.join(timeout=10)
+        plants, errors, counts = relayed
         seconds = time.perf_counter() - started
-        for process in processes:
-            process.join(timeout=10)
         board = ClaimBoard(wm, run)
         tasks = board.tasks()
         finished = {t.plant for t in tasks if t.finished}
@@ -313,6 +296,36 @@ def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
                            len(wm.graphs()), lost_claims=counts["lost"],
                            released_claims=counts["released"], reclaims=counts["reclaimed"],
                            episode=options.episode)
+
+
+def _relay(processes: list[Any], messages: Any, started: float, deadline: float | None,
+           on_message: Callable[[str, int, Any], None] | None
+           ) -> tuple[list[dict[str, Any]], list[str], dict[str, int]]:
+    """Gather the robots' messages until every robot stopped (or ``deadline`` s passed: then
+    stop them): the plants they finished, their errors, their lost, released and reclaimed
+    claims."""
+    plants: list[dict[str, Any]] = []
+    errors: list[str] = []
+    counts = {"lost": 0, "released": 0, "reclaimed": 0}
+    while True:
+        try:
+            kind, index, content = messages.get(timeout=0.2)
+        except queue.Empty:
+            if all(not p.is_alive() for p in processes):
+                return plants, errors, counts
+            if deadline is not None and time.perf_counter() - started > deadline:
+                for process in processes:
+                    process.kill()
+                errors.insert(0, f"the row was not finished within {deadline} s")
+            continue
+        if kind == "finished":
+            plants.append(content)
+        elif kind == "error":
+            errors.append(content)
+        elif kind in counts:
+            counts[kind] += 1
+        if on_message is not None:
+            on_message(kind, index, content)
 
 
 def _progress(total: int) -> Callable[[str, int, Any], None]:
