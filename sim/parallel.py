@@ -64,7 +64,7 @@ def _connect(scheduler: str, timeout: float) -> Any:
     """A ``distributed.Client`` of the scheduler at ``scheduler``, or one clear error."""
     try:
         from distributed import Client
-        from distributed.comm import get_address_host_port
+        from distributed.comm.addressing import get_address_host_port
     except ImportError:
         raise InputError("--scheduler needs the Dask distributed package: "
                          "pip install 'hypograph[cluster]'") from None
