@@ -144,7 +144,7 @@ def prepare_row(wm: WorldModel, row: RowScenario, episode: int = 0) -> None:
 def work_plant(
     wm: WorldModel, row: RowScenario, plant: str, *, episode: int = 0,
     owner: NamedNode | None = None, width: int = 320, planner: str = DEFAULT_PLANNER,
-    on_step: Callable[[str], None] | None = None,
+    on_step: Callable[[str], None] | None = None, evidence: bool = True,
 ) -> Report:
     """One visit: the base to ``plant``, the poses of the plants in view, the plant's task.
 
@@ -152,7 +152,9 @@ def work_plant(
     (``evidence_taken``: the detections it became) and ends by handing its own left-over
     detections to the neighbours they fit (``neighbour_evidence``). The plants' models must be
     loaded (:func:`prepare_row`). Returns the report of the task (``run --json``'s object,
-    scenario = the row's name) with ``plant``, those two lists and the seconds.
+    scenario = the row's name) with ``plant``, those two lists and the seconds. With
+    ``evidence=False`` the task neither takes evidence in nor hands any over (a plant worked as
+    if its neighbours were strangers: the comparison of ``bench/row.py --no-evidence``).
     """
     start = time.perf_counter()
     row.plant(plant)  # a plant the row does not have fails here, naming the row's plants
@@ -172,11 +174,12 @@ def work_plant(
                 task, plant, (row.name, episode, scene.seed),
                 [(t.model, t.center) for t in scene.trusses],
                 plants=[t.plant for t in scene.trusses]))
-            taken = wm.take_in_evidence(task, plant)
+            taken = wm.take_in_evidence(task, plant) if evidence else []
             machine = QueryMachine(wm, plant, skills.executors(), on_step=on_step,
                                    planner=planner, look_options=skills.look_options)
             result = machine.run(task)
-            handed = hand_over(wm, task, [name for name in poses if name != plant])
+            handed = hand_over(wm, task, [name for name in poses if name != plant]) \
+                if evidence else []
             report = build_report(wm, task)
         except BaseException as error:
             _abandon(wm, task, error, owner)
@@ -194,10 +197,10 @@ def work_plant(
 
 def run_row(wm: WorldModel, row: RowScenario | str | Path, *, episode: int = 0,
             width: int = 320, planner: str = DEFAULT_PLANNER,
-            on_step: Callable[[str], None] | None = None) -> list[Report]:
+            on_step: Callable[[str], None] | None = None, evidence: bool = True) -> list[Report]:
     """Work every plant of the row in order, with one robot: the reports, in row order."""
     if not isinstance(row, RowScenario):
         row = load_row(row)
     prepare_row(wm, row, episode)
     return [work_plant(wm, row, p.name, episode=episode, width=width, planner=planner,
-                       on_step=on_step) for p in row.plants]
+                       on_step=on_step, evidence=evidence) for p in row.plants]
