@@ -373,19 +373,19 @@ class Instances(Hypotheses, Measurements, Frames):
     def revise(self, plant: str, task: NamedNode) -> RevisionOutcome:
         """Write what concluded ``task`` measured as the next revision of ``plant``.
 
-        Nothing is written unless the task concluded (its newest decision says done); the
-        revision is checked with the shapes, the model's coherence and ``rules/revisit.lp``
-        (no truss moved on its own) before it is written, all or nothing.
+        Nothing is written unless the task concluded (done); the revision is checked with the
+        shapes, the model's coherence and ``rules/revisit.lp`` (no truss moved on its own)
+        before it is written, all or nothing.
 
         Raises:
             ValidationError: the revision breaks the shapes or the model's coherence, or a
                 truss moved by more than the slack from the plant's shared offset.
         """
-        status = next((t.status for t in self.tasks(task)), "")
-        concluded = self.conclusion(task)
-        if status != "done" or concluded is None:
-            return RevisionOutcome(None, reason=f"the task is {status or 'unknown'}, not done: "
-                                                "no revision from it")
+        concluded = self.conclusion(task)  # a task has a conclusion only once it is done
+        if concluded is None:
+            status = next((t.status for t in self.tasks(task)), "unknown")
+            return RevisionOutcome(None, reason=f"the task is {status}, not done: no revision "
+                                                "from it")
         _, anchors = concluded
         current = self.current_revision(plant)
         known = [] if current is None else self.known_trusses(current.iri)

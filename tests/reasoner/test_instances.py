@@ -12,7 +12,9 @@ from pyoxigraph import Literal, NamedNode
 
 from reasoner.errors import ValidationError
 from reasoner.query_machine import QueryMachine, TaskOutcome
+from reasoner.records import DetectionRecord, ExecutionRecord, HypothesisRecord
 from reasoner.report import format_body, task_report
+from reasoner.skill_request import scan_request
 from reasoner.validation import shacl_violations
 from reasoner.vocabulary import instance_graph, local_name, plant_base, plant_iri
 from reasoner.world_model import WorldModel
@@ -177,3 +179,45 @@ def test_the_report_of_a_visit_names_what_it_changed(memory_wm: WorldModel) -> N
         "Harvest", "Lowering", "NewTruss"]
     assert "changes (instance revision 2): harvested truss1; lowered 0.050 m; new truss4" in \
         format_body(report)
+
+
+def test_a_revisit_s_scan_covers_the_known_windows_and_the_slot(memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    memory_wm.visit_time = FIRST + dt.timedelta(days=3)
+    (scan,) = [s for s in memory_wm.skills() if s.capability == "RegionScan"]
+    bands = scan_request(memory_wm, PLANT, scan, windows=True).bands
+    assert bands is not None
+    assert [(round(lo, 3), round(hi, 3)) for lo, hi in bands] == [
+        (0.235, 0.395), (0.455, 0.615), (0.675, 0.835), (0.855, 1.115)]
+
+
+def test_a_harvested_truss_below_a_hidden_one_is_harvested_and_the_hidden_one_found(
+        memory_wm: WorldModel) -> None:
+    # truss1 harvested, truss2 behind a leaf: after the look that saw truss1's window empty,
+    # the look that finds truss2 makes the detections be matched again with that evidence
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    outcome, revision = _visit(memory_wm, _plant(0.54, 0.76, hidden=0), 3)
+    assert outcome.status == "done"
+    assert [t.value for t in revision.changes.harvested] == [_truss("truss1")]
+    assert revision.changes.lowered == pytest.approx(0.04, abs=0.002)
+
+
+def test_revise_refuses_a_conclusion_that_breaks_the_model_and_writes_nothing(
+        memory_wm: WorldModel) -> None:
+    # a concluded task whose two trusses were measured 0.05 m apart (written by hand: the
+    # association would never conclude it)
+    task = memory_wm.start_task(PLANT)
+    (scan,) = [s for s in memory_wm.skills() if s.capability == "RegionScan"]
+    _, detections = memory_wm.write_execution(task, ExecutionRecord(
+        skill=scan.iri, detections=[DetectionRecord((0.87, 0.0, 0.36), 0.02, 8),
+                                    DetectionRecord((0.87, 0.0, 0.41), 0.02, 8)]))
+    _, (hypothesis,) = memory_wm.write_family(task, [HypothesisRecord(
+        {detections[0]: NamedNode(_truss("truss1")), detections[1]: NamedNode(_truss("truss2"))})],
+        derived_from=detections)
+    memory_wm.conclude(task, hypothesis)
+    memory_wm.write_decision(task, rule_files=["decide.lp"], atoms=["done"], queries=[],
+                             status="done")
+    before = memory_wm.quad_count()
+    with pytest.raises(ValidationError, match="revision of plant 'three_truss' refused"):
+        memory_wm.revise(PLANT, task)
+    assert memory_wm.quad_count() == before and memory_wm.revisions(PLANT) == []
