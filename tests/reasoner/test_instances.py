@@ -148,7 +148,7 @@ def test_the_plants_whose_model_was_corrected(memory_wm: WorldModel) -> None:
 
 
 def _example(wm: WorldModel, name: str, **inputs: Literal | NamedNode) -> list[dict[str, str]]:
-    _, rows = wm.run_query((EXAMPLES / f"{name}.rq").read_text(), inputs)
+    _, rows = wm.run_query((EXAMPLES / "revisits" / f"{name}.rq").read_text(), inputs)
     return [{k: local_name(v.value) if isinstance(v, NamedNode) else v.value
              for k, v in row.items()} for row in rows]
 
