@@ -149,8 +149,8 @@ class RigSkills:
         """Perception configured from the plant model: tomatoes of the model's size (a blob
         within 30 % of its radius range), joined into one truss when closer than its tomato
         spacing; a cluster clearly beyond the tomatoes a truss carries is split; and, for a scan
-        over the model's truss windows, one of fewer than half the fewest it carries is left
-        out."""
+        over the model's truss windows or a look from the viewpoints the information-gain planner
+        chose, one of fewer than half the fewest it carries is left out."""
         shape = request.shape
         options: dict[str, Any] = {}
         if shape.tomato_radius is not None:
@@ -162,9 +162,10 @@ class RigSkills:
         if shape.tomatoes is not None and self.split_merged:
             fewest, most = shape.tomatoes
             options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2}
-        if shape.tomatoes is not None and request.bands is not None:
-            # the knowledge-driven scan: a cluster of fewer than half the tomatoes a truss
-            # carries is a fragment at the edge of a view, not a truss to match
+        if shape.tomatoes is not None and (request.bands is not None or request.views is not None):
+            # the knowledge-driven scan, or a look from the viewpoints the information-gain
+            # planner chose: a cluster of fewer than half the tomatoes a truss carries is a
+            # fragment (at the edge of a view, or of a truss seen in part), not a truss to match
             options["min_tomatoes"] = max(2, math.ceil(shape.tomatoes[0] / 2))
         return TrussPerception(**options)
 

@@ -3,6 +3,8 @@ own: a model with other tomatoes and other trusses configures other skills."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from reasoner.rig_skills import RigSkills
@@ -94,3 +96,18 @@ def test_the_knowledge_driven_scan_covers_the_truss_windows_and_drops_fragments(
     # a cluster of fewer than half of a truss's 6 tomatoes is a fragment, in that scan only
     assert rig.perception(windows).min_tomatoes == 3
     assert rig.perception(region).min_tomatoes == 2
+
+
+def test_a_look_from_chosen_viewpoints_drops_fragments_as_the_knowledge_driven_scan_does() -> None:
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
+    truss = wm.trusses(plant)[1].iri
+    rig = RigSkills(_OutOfReach())
+    every = look_request(wm, plant, skill, truss, (0.50, 0.70))
+    chosen = dataclasses.replace(every, views="side(-50)")
+    # the information-gain planner's look: a cluster of 2 of a truss's 6 tomatoes is a fragment
+    assert rig.perception(chosen).min_tomatoes == 3
+    # the paper planner's look sees every cluster, as the design-time perception does
+    assert rig.perception(every).min_tomatoes == 2
