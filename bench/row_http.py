@@ -9,7 +9,8 @@ What it measures (the target: decision latency over HTTP ≤ 5 ms p95 at 1,000 p
   look refutes its hypothesis, a look under the other finds the missing truss, a new family of
   one hypothesis revises the first, the task concludes, with a decision record per step.
 * Load time: the dataset is built in an embedded store (not timed), written as N-Quads and
-  sent to a fresh ``oxigraph serve`` (the binary beside this Python) on a free loopback port,
+  sent to a fresh ``oxigraph serve`` on a free loopback port, as ``hypograph row`` starts it
+  (:class:`sim.server.OxigraphServer`: the binary beside this Python, a store on disk),
   either in one request (``--load bulk``, default: a POST of the whole dataset to the server's
   graph store, ``/store``) or one Graph Store Protocol request per named graph (``--load gsp``:
   ``POST /store?graph=IRI`` with N-Triples), never quad by quad.
@@ -30,20 +31,15 @@ Run from the repository root::
 from __future__ import annotations
 
 import argparse
+import http.client
 import os
 import platform
 import random
-import shutil
-import socket
 import statistics
-import subprocess
 import sys
-import tempfile
 import time
 import urllib.parse
-import urllib.request
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -65,6 +61,7 @@ from worldmodel import (
 
 from reasoner.records import DetectionRecord, ExecutionRecord, HypothesisRecord, ViewpointRecord
 from reasoner.world_model import WorldModel
+from sim.server import OxigraphServer
 
 TARGET_P95_MS = 5.0
 FULL_PLANTS = 1_000
@@ -132,72 +129,37 @@ def build(n: int, seed: int) -> tuple[WorldModel, list[Plant]]:
     return wm, plants
 
 
-# --- the server -------------------------------------------------------------------------------
-
-
-def oxigraph_binary() -> str:
-    """The ``oxigraph`` server program beside this Python (PyPI ``oxigraph``), or on PATH."""
-    beside = Path(sys.executable).parent / "oxigraph"
-    found = str(beside) if beside.is_file() else shutil.which("oxigraph")
-    if found is None:
-        raise SystemExit("the oxigraph server is missing: pip install 'oxigraph>=0.5.8,<0.6'")
-    return found
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port: int = s.getsockname()[1]
-        return port
-
-
-@contextmanager
-def oxigraph_serve() -> Iterator[str]:
-    """A fresh ``oxigraph serve`` on a free loopback port, its store in a temporary folder;
-    yields its URL and stops it after."""
-    with tempfile.TemporaryDirectory(prefix="row-http-") as folder:
-        url = f"http://127.0.0.1:{free_port()}"
-        process = subprocess.Popen(
-            [oxigraph_binary(), "serve", "--location", folder, "--bind", url.removeprefix("http://")],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        try:
-            deadline = time.monotonic() + 20
-            ask = urllib.parse.urlencode({"query": "ASK {}"})
-            while True:
-                try:
-                    urllib.request.urlopen(f"{url}/query?{ask}", timeout=1).read()
-                    break
-                except OSError:
-                    if process.poll() is not None or time.monotonic() > deadline:
-                        raise SystemExit(f"oxigraph serve did not start on {url}") from None
-                    time.sleep(0.05)
-            yield url
-        finally:
-            process.terminate()
-            process.wait(timeout=10)
-
-
-def post(url: str, body: bytes, content_type: str) -> None:
-    request = urllib.request.Request(url, data=body, headers={"Content-Type": content_type})
-    urllib.request.urlopen(request, timeout=600).read()
+# --- loading the server ------------------------------------------------------------------------
 
 
 def load(url: str, wm: WorldModel, how: str) -> tuple[float, int]:
-    """Send the embedded world model's dataset to the server; the seconds it took (from the
-    serialisation on) and the number of requests."""
+    """Send the embedded world model's dataset to the server on one kept-alive connection; the
+    seconds it took (from the serialisation on) and the number of requests."""
+    connection = http.client.HTTPConnection(urllib.parse.urlsplit(url).netloc, timeout=600)
+
+    def post(target: str, body: bytes, content_type: str) -> None:
+        connection.request("POST", target, body=body, headers={"Content-Type": content_type})
+        response = connection.getresponse()
+        answer = response.read()
+        if response.status >= 300:
+            raise SystemExit(f"the server refused {target}: {answer[:200]!r}")
+
     start = time.perf_counter()
-    if how == "bulk":
-        post(f"{url}/store", wm.dump(ox.RdfFormat.N_QUADS), "application/n-quads")
-        return time.perf_counter() - start, 1
-    graphs: dict[str, list[ox.Triple]] = {}
-    for q in ox.parse(wm.dump(ox.RdfFormat.N_QUADS), format=ox.RdfFormat.N_QUADS):
-        key = "default" if isinstance(q.graph_name, ox.DefaultGraph) else q.graph_name.value
-        graphs.setdefault(key, []).append(q.triple)
-    for graph, triples in graphs.items():
-        target = "default" if graph == "default" else urllib.parse.urlencode({"graph": graph})
-        post(f"{url}/store?{target}", ox.serialize(triples, format=ox.RdfFormat.N_TRIPLES) or b"",
-             "application/n-triples")
-    return time.perf_counter() - start, len(graphs)
+    try:
+        if how == "bulk":
+            post("/store", wm.dump(ox.RdfFormat.N_QUADS), "application/n-quads")
+            return time.perf_counter() - start, 1
+        graphs: dict[str, list[ox.Triple]] = {}
+        for q in ox.parse(wm.dump(ox.RdfFormat.N_QUADS), format=ox.RdfFormat.N_QUADS):
+            key = "" if isinstance(q.graph_name, ox.DefaultGraph) else q.graph_name.value
+            graphs.setdefault(key, []).append(q.triple)
+        for graph, triples in graphs.items():
+            target = urllib.parse.urlencode({"graph": graph}) if graph else "default"
+            post(f"/store?{target}", ox.serialize(triples, format=ox.RdfFormat.N_TRIPLES) or b"",
+                 "application/n-triples")
+        return time.perf_counter() - start, len(graphs)
+    finally:
+        connection.close()
 
 
 # --- measuring --------------------------------------------------------------------------------
@@ -230,7 +192,8 @@ def run(plants_n: int, how: str, repeat: int, seed: int) -> dict[str, Any]:
     result: dict[str, Any] = {"plants": plants_n, "quads": local.quad_count(),
                               "graphs": len(local.graphs()),
                               "build_s": time.perf_counter() - start, "load": how}
-    with oxigraph_serve() as url:
+    with OxigraphServer() as server:
+        url = server.url
         result["load_s"], result["requests"] = load(url, local, how)
         remote = WorldModel(endpoint=url)
         if remote.quad_count() != result["quads"]:
