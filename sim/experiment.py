@@ -374,12 +374,6 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     else:
         print(f"wrote {args.out}/episodes.jsonl, table1.md, table1.csv, outcomes.csv, "
               f"outcomes.png, viewpoints.png in {time.perf_counter() - start:.0f} s")
-    from sim.revisit import run_revisit_table
-
-    for planner in planners:  # the revisit scenarios: one plant seen again, their own table
-        folder = Path(args.out) / planner if len(planners) > 1 else Path(args.out)
-        print(f"\nrevisits ({planner}):\n" + run_revisit_table(
-            folder, episodes=episodes, jobs=args.jobs, width=width, planner=planner))
     rows = [r for rs in by_planner.values() for r in rs]
     failed, tests = [e for r in rows for e in r.errors], sum(r.tests for r in rows)
     if failed and len(failed) == tests:
@@ -389,4 +383,11 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     if failed:
         print(f"hypograph: warning: {len(failed)} of {tests} episodes failed and are left out of "
               f"the figures (first: {failed[0]})", file=sys.stderr)
+    if not args.situations:  # the whole experiment: the revisit scenarios too, their own table
+        from sim.revisit import run_revisit_table
+
+        for planner in planners:
+            folder = Path(args.out) / planner if len(planners) > 1 else Path(args.out)
+            print(f"\nrevisits ({planner}):\n" + run_revisit_table(
+                folder, episodes=episodes, jobs=args.jobs, width=width, planner=planner))
     return 0
