@@ -26,6 +26,7 @@ import argparse
 import datetime as dt
 import json
 import math
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -285,6 +286,8 @@ def run_revisit(
     for visit in sampled:
         when += dt.timedelta(days=visit.days)
         wm.visit_time = when
+        if on_step is not None:
+            on_step(f"visit {visit.number}, {when:%Y-%m-%d} ({visit.days:g} days after the last)")
         ep = visit.episode
         wm.set_plant_pose(plant, [*ep.stem_position, 0.0])
         with episode_rig(ep, camera) as rig:
@@ -338,7 +341,9 @@ def format_revisit(report: Report) -> str:
 def cmd_revisit(args: argparse.Namespace) -> int:
     """``hypograph revisit``."""
     report = run_revisit(args.scenario, args.episode, store=args.store, endpoint=args.endpoint,
-                         width=args.width, planner=args.planner)
+                         width=args.width, planner=args.planner,
+                         on_step=None if args.json else
+                         (lambda line: print(f"… {line}", file=sys.stderr)))
     print(json.dumps(report, indent=2) if args.json else format_revisit(report))
     return 0
 

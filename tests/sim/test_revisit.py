@@ -3,10 +3,12 @@ the one before (the truth follows the plant: lowered, harvested, new)."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
 
+from reasoner.cli import main
 from reasoner.errors import ScenarioError
 from sim.revisit import REVISIT_DIR, load_revisit, visits
 
@@ -88,3 +90,17 @@ def test_the_shipped_revisit_scenarios_parse() -> None:
     shipped = sorted(REVISIT_DIR.glob("*.toml"))
     assert [load_revisit(p).name for p in shipped] == ["R4", "R3"]
     assert [len(load_revisit(p).visits) + 1 for p in shipped] == [4, 5]
+
+
+def test_hypograph_revisit_finds_every_change_of_the_shipped_three_truss_plant(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["revisit", "--scenario", str(REVISIT_DIR / "three_truss_revisits.toml"),
+                 "--width", "160", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert [v["status"] for v in report["visits"]] == ["done"] * 5
+    for visit in report["visits"][1:]:
+        found, truth = visit["changes"], visit["truth"]
+        assert (found["harvested"], found["new"]) == (truth["harvested"], truth["new"])
+        assert found["lowered"] == pytest.approx(truth["lowered"], abs=0.03)
+    revisions = [v["changes"]["revision"].rsplit("/", 1)[-1] for v in report["visits"]]
+    assert revisions == ["1", "2", "3", "4", "5"]
