@@ -102,11 +102,12 @@ def hand_over(
                         "over")
     model = result.models[0]
     fits: dict[tuple[str, str], list[NamedNode]] = {}
-    for d, p, t in atoms(model, "fits", 3):
-        fits.setdefault((str(d), str(p)), []).append(NamedNode(str(t)))
+    for det_id, plant_id, truss in atoms(model, "fits", 3):
+        fits.setdefault((str(det_id), str(plant_id)), []).append(NamedNode(str(truss)))
     by_iri = {d.iri.value: d for d in detections}
     found = []
-    for iri, plant in sorted((str(d), str(p)) for d, p in atoms(model, "belongs", 2)):
+    for iri, plant in sorted((str(det_id), str(plant_id))
+                             for det_id, plant_id in atoms(model, "belongs", 2)):
         det = by_iri[iri]
         evidence = Evidence(det.iri, plant, det.iri, wm.to_plant_frame(plant, det.position),
                             det.tomatoes, det.spread,

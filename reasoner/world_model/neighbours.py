@@ -125,9 +125,10 @@ class Neighbours(Measurements, Frames):
         self._write(quads)
         return out
 
-    def evidence_about(self, plant: str) -> list[Evidence]:
-        """The neighbour evidence recorded about ``plant``, oldest first."""
-        rows = self.select("select_neighbour_evidence", {"plant": plant_iri(plant)})
+    def evidence_for(self, task: NamedNode, plant: str) -> list[Evidence]:
+        """The neighbour evidence about ``plant`` that ``task`` (on it) starts with, oldest
+        first: what was recorded since an earlier task on the plant last started."""
+        rows = self.select("select_neighbour_evidence", {"plant": plant_iri(plant), "task": task})
         by_iri: dict[str, Evidence] = {}
         for r in rows:
             iri = node(r, "evidence")
@@ -142,10 +143,11 @@ class Neighbours(Measurements, Frames):
         return list(by_iri.values())
 
     def take_in_evidence(self, task: NamedNode, plant: str) -> list[NamedNode]:
-        """Start ``task`` on ``plant`` with the evidence recorded about it: one intake graph,
-        each piece a truss detection at its plant-frame position brought into the robot frame
-        through the plant's current pose. Returns the detections (none: nothing written)."""
-        evidence = self.evidence_about(plant)
+        """Start ``task`` on ``plant`` with the evidence recorded about it since the plant was last
+        worked: one intake graph, each piece a truss detection at its plant-frame position
+        brought into the robot frame through the plant's current pose. Returns the detections
+        (none: nothing written)."""
+        evidence = self.evidence_for(task, plant)
         if not evidence:
             return []
         intake, _ = self._mint(task, "intake")

@@ -3,6 +3,8 @@ the neighbour's next task in that task's robot frame, after the base has moved."
 
 from __future__ import annotations
 
+import time
+
 import pytest
 from pyoxigraph import NamedNode
 
@@ -26,21 +28,23 @@ def test_evidence_is_brought_through_the_plant_frame_when_the_base_has_moved() -
     (iri,) = wm.record_evidence(task_b, NamedNode(RUN + "x/family/1"), [(Evidence(
         seen, "a", seen, in_a, 8, 0.03, (NamedNode("https://w3id.org/hypograph/plant/a/truss1"),)),
         NamedNode(RUN + "x/execution/1"))])
-    (stored,) = wm.evidence_about("a")
-    assert (stored.iri, stored.detection, stored.tomatoes) == (iri, seen, 8)
-    assert stored.position == pytest.approx(in_a) and len(stored.trusses) == 1
-    assert wm.evidence_about("b") == []
     # the base moves on to a: a is now straight ahead; b's evidence lands 8 cm to a's left
     wm.set_plant_pose("a", [0.97, 0.0, 0.0])
     task_a = wm.start_task("a")
+    (stored,) = wm.evidence_for(task_a, "a")
+    assert (stored.iri, stored.detection, stored.tomatoes) == (iri, seen, 8)
+    assert stored.position == pytest.approx(in_a) and len(stored.trusses) == 1
     (taken,) = wm.take_in_evidence(task_a, "a")
     (detection,) = wm.detections(task_a)
     assert detection.iri == taken and detection.tomatoes == 8
     assert detection.position == pytest.approx((0.97, 0.08, 0.40))
     assert wm.handed_over(task_a) == [taken]
-    # nothing is consumed: the evidence stays, and a task on b takes in nothing
-    assert [e.iri for e in wm.evidence_about("a")] == [iri]
+    # a task on b takes in nothing; a's next task does not take it in again: task_a has seen a
+    # since the evidence was recorded (nothing is deleted: the evidence graph stays)
     assert wm.take_in_evidence(wm.start_task("b"), "b") == []
+    time.sleep(0.002)  # task start times are milliseconds
+    assert wm.take_in_evidence(wm.start_task("a"), "a") == []
+    assert wm.has_graph(iri)
 
 
 def test_a_task_without_an_intake_has_no_handed_over_detections() -> None:

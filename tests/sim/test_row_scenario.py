@@ -3,13 +3,16 @@ and bad row files fail in one line naming the file and the key."""
 
 from __future__ import annotations
 
+import itertools
 import math
+import re
 from pathlib import Path
 
 import pytest
 
 from reasoner.errors import InputError, ScenarioError
 from reasoner.world_model import WorldModel
+from sim import row_scenario
 from sim.row import load_row, prepare_row, sample_row
 from sim.scenario import SCENARIO_DIR
 
@@ -57,7 +60,7 @@ def test_the_six_plant_row_mixes_three_and_four_truss_plants_a_greenhouse_spacin
     assert [p.name for p in row.plants] == [f"plant{i}" for i in range(1, 7)]
     assert {p.prior for p in row.plants} == {"three_truss", "four_truss"}
     stems = [p.stem_position for p in sample_row(row, 0).plants]
-    gaps = [math.dist(a, b) for a, b in zip(stems, stems[1:], strict=False)]
+    gaps = [math.dist(a, b) for a, b in itertools.pairwise(stems)]
     assert all(0.3 <= g <= 0.6 for g in gaps), gaps
 
 
@@ -66,7 +69,7 @@ def test_the_generated_row_draws_twenty_plants_from_its_scenarios() -> None:
     assert len(row.plants) == 20 and row.plants[0].name == "plant01"
     assert {p.prior for p in row.plants} == {"three_truss", "four_truss"}
     ys = [p.stem_position[1] for p in sample_row(row, 0).plants]
-    assert all(0.30 <= b - a <= 0.45 for a, b in zip(ys, ys[1:], strict=False))
+    assert all(0.30 <= b - a <= 0.45 for a, b in itertools.pairwise(ys))
     # drawn from the row's seed: the same plants every time
     assert [p.prior for p in load_row(ROWS / "row_20.toml").plants] == [p.prior for p in row.plants]
 
@@ -125,7 +128,7 @@ def test_a_bad_row_file_fails_in_one_line_naming_the_file_and_the_key(
 ])
 def test_a_bad_generated_row_names_the_key(tmp_path: Path, table: str, message: str) -> None:
     path = _write(tmp_path, f'name = "g"\nepisodes = 1\nseed = 1\n[row]\n{table}\n')
-    with pytest.raises(ScenarioError, match=None) as caught:
+    with pytest.raises(ScenarioError) as caught:
         load_row(path)
     assert str(caught.value).startswith(f"{path}: ") and message in str(caught.value)
 
@@ -140,7 +143,7 @@ def test_a_truss_the_plants_model_does_not_have_fails_when_the_row_is_prepared(
 
 
 def test_an_unknown_plant_names_the_rows_plants(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match="has no plant 'c' .its plants: a, b."):
+    with pytest.raises(InputError, match=re.escape("has no plant 'c' (its plants: a, b)")):
         load_row(_write(tmp_path, GOOD)).plant("c")
 
 
@@ -148,3 +151,19 @@ def test_a_row_file_that_is_not_toml_says_so(tmp_path: Path) -> None:
     path = _write(tmp_path, "name = \n")
     with pytest.raises(ScenarioError, match="TOML syntax error"):
         load_row(path)
+
+
+DOC = (Path(__file__).resolve().parents[2] / "docs" / "rows.md").read_text()
+
+
+def test_the_documented_example_is_a_row_hypograph_reads(tmp_path: Path) -> None:
+    (example,) = re.findall(r"```toml\n(.*?)```", DOC, re.DOTALL)
+    row = load_row(_write(tmp_path, example))
+    assert [(p.name, p.prior) for p in row.plants] == [("plant1", "three_truss")]
+
+
+@pytest.mark.parametrize("keys", ["_TOP_KEYS", "_ROW_KEYS", "_PLANT_KEYS"])
+def test_every_key_of_a_row_file_is_documented(keys: str) -> None:
+    for key in getattr(row_scenario, keys):
+        assert f"`{key}`" in DOC or f"`[{key}]`" in DOC or f"`[[{key}]]`" in DOC \
+            or f"`[[plant.{key}]]`" in DOC, key
