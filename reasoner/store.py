@@ -438,8 +438,8 @@ class _Connection:
     Opening a connection per request cost more than the query (about 1 ms on loopback, against
     0.1 ms for a decision's query on the server), so one is kept per thread and host. A request
     goes out in one write, head and body together: ``http.client`` writes them apart, and the
-    second write wakes the server a second time (0.15 ms on loopback). The answer is read by
-    ``http.client``'s own parser.
+    second write wakes the server a second time (about 0.1 ms a request on loopback here, and a
+    long tail under load). The answer is read by ``http.client``'s own parser.
     """
 
     def __init__(self, parts: urllib.parse.SplitResult) -> None:
