@@ -41,6 +41,7 @@ from reasoner.report import Report
 from reasoner.rig_skills import RigSkills
 from reasoner.vocabulary import local_name
 from reasoner.world_model import WorldModel, open_world_model
+from reasoner.world_model.instances import RevisionOutcome
 from sim.camera import CameraModel
 from sim.episode import Episode, TrussInstance, stem_truss_center, truss_tomatoes
 from sim.ground_truth import ground_truth_quads
@@ -240,7 +241,7 @@ def visits(scenario: RevisitScenario, index: int = 0) -> list[Visit]:
 # --- running -------------------------------------------------------------------------------
 
 
-def _changes_found(report: Report, outcome: Any) -> dict[str, Any]:
+def _changes_found(outcome: RevisionOutcome) -> dict[str, Any]:
     changes = outcome.changes
     return {"revision": None if outcome.revision is None else outcome.revision.value,
             "harvested": sorted(local_name(t) for t in changes.harvested),
@@ -280,6 +281,10 @@ def run_revisit(
     wm = wm or open_world_model(store=store, endpoint=endpoint)
     plant = wm.load_plant(scenario.first.prior_path or scenario.first.prior,
                           f"revisit-{Path(scenario_file).stem}-{episode}")
+    if wm.revisions(plant):
+        raise InputError(f"plant {plant!r} already has {len(wm.revisions(plant))} instance "
+                         "revision(s) in this store: a revisit run starts from a first visit; "
+                         "give a new store, or another --episode")
     check_against_model(scenario.first, [t.name for t in wm.trusses(plant)])
     reports = []
     when = FIRST_VISIT
@@ -301,7 +306,7 @@ def run_revisit(
             machine.run(task)
             report = build_report(wm, task)
         outcome = wm.revise(plant, task)
-        found = _changes_found(report, outcome)
+        found = _changes_found(outcome)
         reports.append({
             "visit": visit.number, "days": visit.days, "visited": when.isoformat(),
             "task": task.value, "status": report["status"], "viewpoints": report["viewpoints"],

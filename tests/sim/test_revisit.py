@@ -3,14 +3,18 @@ the one before (the truth follows the plant: lowered, harvested, new)."""
 
 from __future__ import annotations
 
+import datetime as dt
 import json
 from pathlib import Path
 
 import pytest
+from pyoxigraph import NamedNode
 
 from reasoner.cli import main
-from reasoner.errors import ScenarioError
-from sim.revisit import REVISIT_DIR, load_revisit, visits
+from reasoner.errors import InputError, ScenarioError
+from reasoner.world_model import WorldModel
+from reasoner.world_model.instances import Changes, KnownTruss, revision_quads
+from sim.revisit import REVISIT_DIR, load_revisit, run_revisit, visits
 
 HEAD = """name = "r"
 prior = "three_truss"
@@ -104,3 +108,19 @@ def test_hypograph_revisit_finds_every_change_of_the_shipped_three_truss_plant(
         assert found["lowered"] == pytest.approx(truth["lowered"], abs=0.03)
     revisions = [v["changes"]["revision"].rsplit("/", 1)[-1] for v in report["visits"]]
     assert revisions == ["1", "2", "3", "4", "5"]
+
+
+def test_a_revisit_refuses_a_plant_that_was_revisited_before(tmp_path: Path) -> None:
+    # a store whose plant already has a revision: the run would not start from a first visit
+    path = _file(tmp_path, "[[visit]]\ndays = 3\n")
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss", f"revisit-{path.stem}-0")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    first = dt.datetime(2026, 3, 2, tzinfo=dt.UTC)
+    wm.insert(revision_quads(
+        plant, 1, conclusion=NamedNode("https://x/c"), previous=None, visited=first,
+        stem=wm.stem(plant), frame=NamedNode("https://x/f"), changes=Changes(),
+        trusses=[KnownTruss(NamedNode("https://x/t"), (0.08, 0.0, 0.35), first)]))
+    with pytest.raises(InputError, match="already has 1 instance revision"):
+        run_revisit(path, wm=wm)
+    assert len(wm.revisions(plant)) == 1
