@@ -36,7 +36,7 @@ from sim.episode import Episode, StemInstance
 from sim.ground_truth import ground_truth_quads
 from sim.report import build_report
 from sim.row_scenario import RowScenario, load_row
-from sim.run import _abandon
+from sim.run import abandon_stopped
 from sim.scenario import check_against_model
 from sim.scenario_spec import sample_episode
 from sim.worker import episode_rig
@@ -182,7 +182,7 @@ def work_plant(
                 if evidence else []
             report = build_report(wm, task)
         except BaseException as error:
-            _abandon(wm, task, error, owner)
+            abandon_stopped(wm, task, error, owner)
             raise
     report["plant"] = plant
     report["evidence_taken"] = [d.value for d in taken]

@@ -124,7 +124,7 @@ def run_episode(
             result = machine.run(task)
             report = build_report(wm, task)
         except BaseException as error:
-            _abandon(wm, task, error, owner)
+            abandon_stopped(wm, task, error, owner)
             raise
         report["seconds"] = {
             "total": round(time.perf_counter() - start, 3),
@@ -146,7 +146,7 @@ def run_episode(
     return report
 
 
-def _abandon(wm: WorldModel, task: NamedNode, error: BaseException,
+def abandon_stopped(wm: WorldModel, task: NamedNode, error: BaseException,
              owner: NamedNode | None) -> None:
     """Record ``task`` as abandoned because ``error`` stopped its run (if the store lets us)."""
     reason = "interrupted" if isinstance(error, KeyboardInterrupt) \

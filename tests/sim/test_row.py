@@ -86,8 +86,8 @@ def _rows(capsys: pytest.CaptureFixture[str], query: str, store: str, *binds: st
 
 
 def _handed(reports: dict[str, Any], plant: str) -> str:
-    return next(e["detection"] for e in reports["plant2"]["neighbour_evidence"]
-                if e["plant"] == plant)
+    return str(next(e["detection"] for e in reports["plant2"]["neighbour_evidence"]
+                    if e["plant"] == plant))
 
 
 def test_which_plant_a_detection_belongs_to(worked: tuple[dict[str, Any], str],
@@ -132,3 +132,20 @@ def test_the_detections_that_belong_to_a_neighbour(worked: tuple[dict[str, Any],
     assert {(r["seenWhileWorking"], r["neighbour"], r["takenBy"]) for r in rows} == {
         (f"{PLANT}plant2/plant", f"{PLANT}plant1/plant", reports["plant1"]["task"]),
         (f"{PLANT}plant2/plant", f"{PLANT}plant3/plant", reports["plant3"]["task"])}
+
+
+def test_a_visit_that_fails_leaves_its_task_abandoned_with_the_error(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    def broken(self: object, task: object) -> None:
+        raise RuntimeError("the arm stopped")
+
+    monkeypatch.setattr("sim.row.QueryMachine.run", broken)
+    wm = WorldModel()
+    row = load_row(ROW)
+    prepare_row(wm, row)
+    with pytest.raises(RuntimeError, match="the arm stopped"):
+        work_plant(wm, row, "plant2", width=160)
+    (task,) = wm.tasks()
+    assert (task.plant, task.status) == ("plant2", "abandoned")
+    abandonment = wm.abandonment(task.iri)
+    assert abandonment is not None and "RuntimeError: the arm stopped" in abandonment.reason
