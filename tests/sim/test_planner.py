@@ -8,7 +8,9 @@ import shutil
 from pathlib import Path
 
 import pytest
+from pyoxigraph import NamedNode
 
+from reasoner.query_machine import QueryMachine
 from reasoner.resources import rules_dir
 from reasoner.world_model import WorldModel, open_world_model
 from sim.run import run_episode
@@ -82,11 +84,21 @@ def test_an_unknown_planner_is_refused() -> None:
         QueryMachine(WorldModel(), "three_truss", {}, planner="greedy")
 
 
-def test_two_complete_matchings_are_told_apart_by_measuring_the_disputed_cluster_again() -> None:
-    report = run_episode(*TWO_MATCHINGS, width=WIDTH, planner="infogain")
+def test_two_complete_matchings_are_told_apart_by_measuring_the_disputed_cluster_again(
+        tmp_path: Path) -> None:
+    store = str(tmp_path / "wm")
+    report = run_episode(*TWO_MATCHINGS, width=WIDTH, planner="infogain", store=store)
     assert report["status"] == "done" and _localised(report, *TWO_MATCHINGS), report["evaluation"]
     looks = [s for s in report["skills"] if s["skill"] == "B"]
     assert len(looks) == 1 and looks[0]["viewpoints"] == 1
+    # the rules are told which detection the look was aimed at (so that it is not aimed again)
+    with open_world_model(store=store) as wm:
+        task = NamedNode(report["task"])
+        aimed = [(r.confirms.value, r.execution.value) for r in wm.looked_regions(task)
+                 if r.confirms is not None]
+        machine = QueryMachine(wm, report["plant"], {}, planner="infogain")
+        facts = {str(f) for f in machine.decision_facts(task)}
+    assert aimed and all(f'aimed_at("{d}","{e}")' in facts for d, e in aimed), aimed
 
 
 def test_without_disputed_detections_the_same_episode_ends_undetermined(
