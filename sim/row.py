@@ -178,12 +178,12 @@ def work_plant(
             machine = QueryMachine(wm, plant, skills.executors(), on_step=on_step,
                                    planner=planner, look_options=skills.look_options)
             result = machine.run(task)
-            handed = hand_over(wm, task, [name for name in poses if name != plant]) \
-                if evidence else []
             report = build_report(wm, task)
         except BaseException as error:
             abandon_stopped(wm, task, error, owner)
             raise
+    # the task has ended (done or undetermined): what it left over goes to the neighbours
+    handed = hand_over(wm, task, [name for name in poses if name != plant]) if evidence else []
     report["plant"] = plant
     report["evidence_taken"] = [d.value for d in taken]
     report["neighbour_evidence"] = [

@@ -35,6 +35,16 @@ CASES = [
         },
         id="prediction-of-the-two-hypotheses",
     ),
+    pytest.param(
+        "neighbour",
+        "neighbour_handover",
+        False,
+        {
+            answer("outlier(d2) outlier(d4) outlier(d7) unexplained(d7) belongs(d2,plant1) "
+                   "belongs(d4,plant3) fits(d2,plant1,p1_truss1) fits(d4,plant3,p3_truss2)")
+        },
+        id="neighbour-hand-over-in-a-three-plant-row",
+    ),
 ]
 
 
