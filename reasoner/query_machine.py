@@ -53,7 +53,6 @@ _log = logging.getLogger("hypograph")
 CAPABILITIES = {"RegionScan": "region_scan", "TargetedLook": "targeted_look"}
 PRIOR_QUERIES = ("select_skills", "select_trusses", "select_required_trusses")
 DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_detected",
-                    "select_handed_over",
                     "select_family_inputs", "select_current_family", "select_family_state",
                     "select_looked_regions")
 SHOWN = ("refuted", "concluded", "associate", "done", "done_with", "undetermined", "continue",
@@ -218,7 +217,6 @@ class QueryMachine:
         graphs = self.wm.task_graphs(task)
         facts += [fact("executed", s.value) for s in self.wm.executed_skills(task, graphs=graphs)]
         facts += [fact("detected", d.value) for d in self.wm.detected(task, graphs=graphs)]
-        facts += [fact("handed_over", d.value) for d in self.wm.handed_over(task, graphs=graphs)]
         current = self.wm.current_family(task)
         self._family = None if current is None else current.iri
         if current is not None:

@@ -15,8 +15,6 @@
 %   executed(S)               optional: S was run at least once in this episode.
 %   possible(H)               optional: hypothesis H is not refuted.
 %   assoc(H, D, T)            optional: under H, detection D is model truss T.
-%   handed_over(D)            optional: detection D came with the task, handed over from the task
-%                             on a neighbouring plant (a row): it does not stand in for the scan.
 %   missing(H, T)             optional: H associates no detection with model truss T.
 %   predicted(H, T, Lo, Hi)   optional: under H, missing T lies at heights [Lo, Hi].
 %   looked_at(H, T)           optional: a targeted look already covered the range H predicts
@@ -46,7 +44,6 @@
 %                             and on a revisited plant, whose trusses' windows are narrow.
 
 #defined executed/1.
-#defined handed_over/1.
 #defined looked_at/2.
 #defined predicted/4.
 #defined possible/1.
@@ -59,7 +56,7 @@
 #defined in_table/0.
 #defined harvestable/1.
 
-associated :- assoc(_, D, _), not handed_over(D).
+associated :- assoc(_, _, _).
 scanned :- executed(S), capability(S, region_scan).
 waiting :- done.
 waiting :- associate.

@@ -23,7 +23,6 @@ from dataclasses import dataclass
 
 from pyoxigraph import Literal, NamedNode, Quad
 
-from reasoner.store import Row
 from reasoner.vocabulary import CAMERA, HG, PROV, RDF_TYPE, ROBOT_FRAME, SOSA, TOM, plant_iri
 from reasoner.world_model.frames import Frames
 from reasoner.world_model.measurements import Measurements, check_point
@@ -159,12 +158,3 @@ class Neighbours(Measurements, Frames):
             taken.append((e, det, k, position))
         self._write(intake_quads(task, intake, taken))
         return [det for _, det, _, _ in taken]
-
-    def handed_over(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
-                    ) -> list[NamedNode]:
-        """The detections of ``task`` that its intake took from neighbour evidence."""
-        graphs = self.task_graphs(task) if graphs is None else graphs
-        if not graphs:
-            return []
-        rows: list[Row] = self.select("select_handed_over", {"task": task}, named_graphs=graphs)
-        return [node(r, "detection") for r in rows]

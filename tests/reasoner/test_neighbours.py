@@ -38,17 +38,9 @@ def test_evidence_is_brought_through_the_plant_frame_when_the_base_has_moved() -
     (detection,) = wm.detections(task_a)
     assert detection.iri == taken and detection.tomatoes == 8
     assert detection.position == pytest.approx((0.97, 0.08, 0.40))
-    assert wm.handed_over(task_a) == [taken]
     # a task on b takes in nothing; a's next task does not take it in again: task_a has seen a
     # since the evidence was recorded (nothing is deleted: the evidence graph stays)
     assert wm.take_in_evidence(wm.start_task("b"), "b") == []
     time.sleep(0.002)  # task start times are milliseconds
     assert wm.take_in_evidence(wm.start_task("a"), "a") == []
     assert wm.has_graph(iri)
-
-
-def test_a_task_without_an_intake_has_no_handed_over_detections() -> None:
-    wm = WorldModel()
-    wm.load_plant("three_truss", "a")
-    wm.set_plant_pose("a", [0.95, 0.0, 0.0])
-    assert wm.handed_over(wm.start_task("a")) == []

@@ -38,11 +38,6 @@ CASES = [
         id="no-region-scan-once-something-is-associated",
     ),
     pytest.param(
-        SKILLS + HYPOTHESES + "handed_over(d1). handed_over(d2).",
-        "plan(scan) skill_left next(scan) " + BOTH_LOOKS.replace(" skill_left next(look,h2,truss1)", ""),
-        id="detections-handed-over-from-a-neighbours-task-do-not-replace-the-region-scan",
-    ),
-    pytest.param(
         SKILLS + "executed(scan). looked_at(h2, truss1). " + HYPOTHESES,
         "plan(look,h1,truss3) target(h1,truss3,825,965) skill_left next(look,h1,truss3)",
         id="look-not-repeated-once-aimed-at-the-prediction",

@@ -72,6 +72,8 @@ def test_the_neighbours_task_starts_with_the_evidence_in_its_own_robot_frame_and
         # the conclusion anchors the truss at the handed-over detection
         assert report["conclusion"]["trusses"][f"{PLANT}{name}/{truss}"] == position
         assert report["evaluation"]["outcome"] == "true"
+        # and the region scan ran all the same: evidence does not stand in for it
+        assert report["skills"][0]["skill"] == "A"
 
 
 def _rows(capsys: pytest.CaptureFixture[str], query: str, store: str, *binds: str
