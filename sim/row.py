@@ -135,10 +135,10 @@ def prepare_row(wm: WorldModel, row: RowScenario, episode: int = 0) -> None:
         try:
             check_against_model(plant.scenario, [t.name for t in wm.trusses(plant.name)])
         except ScenarioError as error:
+            if row.spacing is not None:  # a generated row's plant: the error names its scenario
+                raise ScenarioError(f"{row.path}: plant {plant.name}: {error}") from None
             detail = str(error).removeprefix(f"{row.path}: ").replace("[[", "[[plant.", 1)
-            where = f"[[plant]] #{i} ({plant.name}): " if row.spacing is None else \
-                f"plant {plant.name} (drawn from {plant.scenario.name}): "
-            raise ScenarioError(f"{row.path}: {where}{detail}") from None
+            raise ScenarioError(f"{row.path}: [[plant]] #{i} ({plant.name}): {detail}") from None
 
 
 def work_plant(

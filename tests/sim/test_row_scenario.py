@@ -167,3 +167,17 @@ def test_every_key_of_a_row_file_is_documented(keys: str) -> None:
     for key in getattr(row_scenario, keys):
         assert f"`{key}`" in DOC or f"`[{key}]`" in DOC or f"`[[{key}]]`" in DOC \
             or f"`[[plant.{key}]]`" in DOC, key
+
+
+def test_a_generated_plant_whose_scenario_names_a_truss_its_model_lacks_names_both(
+        tmp_path: Path) -> None:
+    drawn = tmp_path / "odd.toml"
+    drawn.write_text('name = "odd"\nprior = "three_truss"\nepisodes = 1\nseed = 1\n'
+                     '[plant]\nposition = [0.95, 0.0]\nstem_height = 1.4\n'
+                     '[[truss]]\nmodel = "truss4"\nheight = 0.3\n', encoding="utf-8")
+    path = _write(tmp_path, 'name = "g"\nepisodes = 1\nseed = 1\n[row]\ncount = 2\n'
+                            'spacing = 0.4\nscenarios = ["odd.toml"]\n')
+    with pytest.raises(ScenarioError) as caught:
+        prepare_row(WorldModel(), load_row(path))
+    assert str(caught.value).startswith(f"{path}: plant plant1: {drawn}: [[truss]] #1: "
+                                        "model = 'truss4' is not a truss of plant model")
