@@ -185,6 +185,16 @@ def latency(sample_: Sample) -> dict[str, Any]:
             "calls": summary["calls"]}
 
 
+def round_trip_ms(wm: WorldModel, repeat: int) -> float:
+    """The median time of ``ASK {}`` over HTTP (ms): a request's cost with nothing to evaluate."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        wm.ask("ASK {}")
+        times.append(time.perf_counter() - start)
+    return statistics.median(times) * 1e3
+
+
 def run(plants_n: int, how: str, repeat: int, seed: int) -> dict[str, Any]:
     """Build the row, load it into a fresh server, and time decisions over HTTP and embedded."""
     start = time.perf_counter()
@@ -204,6 +214,7 @@ def run(plants_n: int, how: str, repeat: int, seed: int) -> dict[str, Any]:
         sample(runs, [plants, plants], rng, 20, 20, 0.0)  # warm up
         http, embedded = sample(runs, [plants, plants], rng, repeat, repeat, 0.0)
         result["http"], result["embedded"] = latency(http), latency(embedded)
+        result["floor_ms"] = round_trip_ms(remote, repeat)
         remote.close()
     result["loadavg"] = os.getloadavg()[0]
     local.close()
@@ -236,6 +247,10 @@ def report(r: dict[str, Any]) -> str:
     for name, calls in h["calls"].items():
         lines.append(f"| {name} | {calls} | {h['per_query_ms'][name]:.3f} | "
                      f"{e['per_query_ms'].get(name, float('nan')):.3f} |")
+    calls = sum(h["calls"].values())
+    lines += ["", f"A request that evaluates nothing (`ASK {{}}`) takes {r['floor_ms']:.3f} ms over "
+              f"HTTP (median): {calls} of them, {calls * r['floor_ms']:.2f} ms, are the protocol's "
+              "share of a decision."]
     passed = h["p95_ms"] <= TARGET_P95_MS
     lines += ["", f"{'PASS' if passed else 'FAIL'}: decision over HTTP ≤ {TARGET_P95_MS} ms p95 at "
               f"{r['plants']:,} plants: {h['p95_ms']:.3f} ms"]
