@@ -310,6 +310,7 @@ def run_revisit(
         reports.append({
             "visit": visit.number, "days": visit.days, "visited": when.isoformat(),
             "task": task.value, "status": report["status"], "viewpoints": report["viewpoints"],
+            "skills": [[s["skill"], s["viewpoints"]] for s in report["skills"]],
             "evaluation": report.get("evaluation"),
             "changes": found,
             "truth": {"harvested": list(visit.harvested), "new": list(visit.new),
