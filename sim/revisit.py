@@ -46,6 +46,7 @@ from sim.camera import CameraModel
 from sim.episode import Episode, TrussInstance, stem_truss_center, truss_tomatoes
 from sim.ground_truth import ground_truth_quads
 from sim.report import build_report
+from sim.run import abandon_stopped
 from sim.scenario import check_against_model, read_toml, resolve_prior
 from sim.scenario_parser import ScenarioParser
 from sim.scenario_spec import IntParam, LeafSpec, Param, Scenario, sample_leaves
@@ -299,12 +300,16 @@ def run_revisit(
             skills = RigSkills(rig)
             task = wm.start_task(plant, f"revisit {scenario.name}, episode {episode}, visit "
                                         f"{visit.number}", planner=planner)
-            wm.insert(ground_truth_quads(task, plant, (ep.scenario, ep.index, ep.seed),
-                                         ep.ground_truth()))
-            machine = QueryMachine(wm, plant, skills.executors(), on_step=on_step,
-                                   planner=planner, look_options=skills.look_options)
-            machine.run(task)
-            report = build_report(wm, task)
+            try:
+                wm.insert(ground_truth_quads(task, plant, (ep.scenario, ep.index, ep.seed),
+                                             ep.ground_truth()))
+                machine = QueryMachine(wm, plant, skills.executors(), on_step=on_step,
+                                       planner=planner, look_options=skills.look_options)
+                machine.run(task)
+                report = build_report(wm, task)
+            except BaseException as error:
+                abandon_stopped(wm, task, error, None)
+                raise
         outcome = wm.revise(plant, task)
         found = _changes_found(outcome)
         reports.append({

@@ -124,3 +124,18 @@ def test_a_revisit_refuses_a_plant_that_was_revisited_before(tmp_path: Path) -> 
     with pytest.raises(InputError, match="already has 1 instance revision"):
         run_revisit(path, wm=wm)
     assert len(wm.revisions(plant)) == 1
+
+
+def test_a_revisit_task_that_fails_part_way_is_left_abandoned_with_the_error(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def broken(self: object, task: object) -> None:
+        raise RuntimeError("the arm stopped")
+
+    monkeypatch.setattr("sim.revisit.QueryMachine.run", broken)
+    wm = WorldModel()
+    with pytest.raises(RuntimeError, match="the arm stopped"):
+        run_revisit(_file(tmp_path, "[[visit]]\ndays = 3\n"), wm=wm)
+    (task,) = wm.tasks()
+    assert task.status == "abandoned"
+    abandonment = wm.abandonment(task.iri)
+    assert abandonment is not None and "RuntimeError: the arm stopped" in abandonment.reason
