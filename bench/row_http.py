@@ -249,8 +249,10 @@ def report(r: dict[str, Any]) -> str:
                      f"{e['per_query_ms'].get(name, float('nan')):.3f} |")
     calls = sum(h["calls"].values())
     lines += ["", f"A request that evaluates nothing (`ASK {{}}`) takes {r['floor_ms']:.3f} ms over "
-              f"HTTP (median): {calls} of them, {calls * r['floor_ms']:.2f} ms, are the protocol's "
-              "share of a decision."]
+              f"HTTP (median): the fixed cost of a request, {calls * r['floor_ms']:.2f} ms for the "
+              f"{calls} queries of a decision; the rest of the difference to the embedded store "
+              "is the server's evaluation on its on-disk store and the results written and read "
+              "as JSON."]
     passed = h["p95_ms"] <= TARGET_P95_MS
     lines += ["", f"{'PASS' if passed else 'FAIL'}: decision over HTTP ≤ {TARGET_P95_MS} ms p95 at "
               f"{r['plants']:,} plants: {h['p95_ms']:.3f} ms"]
