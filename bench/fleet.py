@@ -8,7 +8,11 @@ run used on average (CPU seconds of the robots and the server over the wall time
 beside: the robots are CPU-bound (rendering), so other work on the machine lowers the ratio.
 
     python bench/fleet.py [--row sim/scenarios/rows/row_20.toml] [--width 320] [--robots 1,2]
+                          [--repeat N]
     python bench/fleet.py --quick                 # CI smoke: the 6-plant row, small images
+
+On a machine other jobs share, ``--repeat N`` runs the robot counts in turn N times and takes
+each count's fastest run for the ratio (the run least slowed by the others).
 
 Targets: 2 robots ≥ 1.6× the throughput of 1 on 2 cores; zero lost or duplicated writes.
 """
@@ -47,6 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--episode", type=int, default=0)
     parser.add_argument("--planner", default="paper")
     parser.add_argument("--robots", default="1,2", help="robot counts to run, comma-separated")
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each robot count")
     parser.add_argument("--quick", action="store_true", help="the 6-plant row, 160 px wide")
     args = parser.parse_args(argv)
     if args.quick:
@@ -60,22 +65,26 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     throughput: dict[int, float] = {}
     clean = True
-    for robots in (int(n) for n in args.robots.split(",")):
+    counts = [int(n) for n in args.robots.split(",")] * args.repeat
+    for robots in counts:
         load = os.getloadavg()[0]
         before = _children_cpu()
         report = row_report(run_fleet(row, robots, None, options))
         cores = (_children_cpu() - before) / report["throughput"]["seconds"]
         t, w, lat = report["totals"], report["writes"], report["decision_latency"]
-        throughput[robots] = report["throughput"]["plants_per_minute"]
+        throughput[robots] = max(throughput.get(robots, 0.0),
+                                 report["throughput"]["plants_per_minute"])
         clean = clean and w["lost"] == w["duplicated"] == 0
-        print(f"| {robots} | {report['throughput']['seconds']} | {throughput[robots]} "
+        print(f"| {robots} | {report['throughput']['seconds']} "
+              f"| {report['throughput']['plants_per_minute']} "
               f"| {t['true_percent']} | {w['lost']} | {w['duplicated']} | {lat['decisions']} "
               f"| {lat['median_ms']} | {lat['p95_ms']} | {load:.1f} | {cores:.2f} |")
     print(f"\nwrites: {'PASS' if clean else 'FAIL'} (zero lost or duplicated)")
     if 1 in throughput and 2 in throughput:
         ratio = throughput[2] / throughput[1]
         verdict = "PASS" if ratio >= TARGET_RATIO else "FAIL"
-        print(f"throughput, 2 robots against 1: {ratio:.2f}x ({verdict}: target "
+        best = " (the fastest run of each)" if args.repeat > 1 else ""
+        print(f"throughput, 2 robots against 1{best}: {ratio:.2f}x ({verdict}: target "
               f"{TARGET_RATIO}x on 2 cores)")
     return 0 if clean else 1
 
