@@ -26,6 +26,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/episode.py --quick
 	$(BIN)/python bench/ik.py --quick
 	$(BIN)/python bench/row_http.py --quick
+	$(BIN)/python bench/fleet.py --quick
 
 experiment: $(STAMP)
 	$(BIN)/hypograph experiment --jobs 2 --out results
