@@ -161,7 +161,8 @@ class RigSkills:
             options["cluster_distance"] = shape.tomato_spacing
         if shape.tomatoes is not None and self.split_merged:
             fewest, most = shape.tomatoes
-            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2}
+            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2,
+                        "fewest": fewest}
         if shape.tomatoes is not None and (request.bands is not None or request.views is not None):
             # the knowledge-driven scan, or a look from the viewpoints the information-gain
             # planner chose: a cluster of fewer than half the tomatoes a truss carries is a

@@ -7,7 +7,12 @@ strays.
 
 Knowledge-driven splitting: when the world model says how many tomatoes a truss carries, a
 cluster with clearly more (``split_above``) is two or more trusses merged; it is cut into
-``round(n / typical)`` clusters by average linkage on its own tomatoes.
+``round(n / typical)`` clusters on its own tomatoes. Average linkage cuts it first; if one of its
+parts carries fewer tomatoes than a truss does (``fewest``) or more than ``split_above``, the cut
+is not two trusses, and Ward's linkage (which keeps each part compact about its centre) cuts it
+instead when its parts fit better: two trusses hanging one above the other, the upper one's
+lowest tomatoes near the lower one's top, are cut through their middle by average linkage (5 and
+13 tomatoes) where Ward's cuts them between (10 and 8).
 """
 
 from __future__ import annotations
@@ -33,19 +38,29 @@ def _detection(members: npt.NDArray[np.float64]) -> TrussDetection:
 
 
 def split_merged(
-    members: npt.NDArray[np.float64], split_above: int, typical: float
+    members: npt.NDArray[np.float64], split_above: int, typical: float, fewest: int = 1,
 ) -> list[npt.NDArray[np.float64]]:
-    """Cut a cluster of more than ``split_above`` tomatoes into trusses of about ``typical``."""
+    """Cut a cluster of more than ``split_above`` tomatoes into trusses of about ``typical``,
+    each of ``fewest`` to ``split_above`` tomatoes if a cut (average, else Ward's) gives that."""
     if len(members) <= split_above:
         return [members]
     parts = max(2, round(len(members) / typical))
-    labels = fcluster(linkage(members, method="average"), t=parts, criterion="maxclust")
-    return [members[labels == label] for label in np.unique(labels)]
+    cuts = []
+    for method in ("average", "ward"):
+        labels = fcluster(linkage(members, method=method), t=parts, criterion="maxclust")
+        cuts.append([members[labels == label] for label in np.unique(labels)])
+
+    def misfit(cut: list[npt.NDArray[np.float64]]) -> int:
+        """Tomatoes the parts carry beyond the range a truss may carry."""
+        return sum(max(0, fewest - len(part), len(part) - split_above) for part in cut)
+
+    return min(cuts, key=misfit)
 
 
 def cluster_trusses(
     tomatoes: list[Vec3], *, distance: float, min_tomatoes: int = 2,
     method: str = "single", split_above: int | None = None, typical: float | None = None,
+    fewest: int = 1,
 ) -> list[TrussDetection]:
     """Truss detections from tomato centres (robot frame), lowest truss first.
 
@@ -57,6 +72,7 @@ def cluster_trusses(
         method: scipy linkage method ("single", "average", ...).
         split_above: a cluster with more tomatoes than this is split (None: never).
         typical: tomatoes of a typical truss, for the number of parts (default split_above).
+        fewest: fewest tomatoes a truss carries: a part of a cut with fewer is not a truss.
     """
     points = np.asarray(tomatoes, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0:
@@ -69,6 +85,6 @@ def cluster_trusses(
     for label in np.unique(labels):
         members = points[labels == label]
         parts = [members] if split_above is None else split_merged(
-            members, split_above, typical or float(split_above))
+            members, split_above, typical or float(split_above), fewest)
         detections += [_detection(part) for part in parts if len(part) >= min_tomatoes]
     return sorted(detections, key=lambda d: d.position[2])

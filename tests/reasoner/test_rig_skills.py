@@ -31,13 +31,14 @@ class _OutOfReach:
 @pytest.mark.parametrize(
     ("model", "radius_range", "spacing", "split_above", "near_side", "near_axis", "tolerance"),
     [
-        ("three_truss", (0.014, 0.05), 0.085, 12, 0.12, 0.19, 0.035),
-        (DATA / "cherry_truss.ttl", (0.007, 0.015 / 0.7), 0.04, 22, 0.20, 0.23, 0.015),
+        ("three_truss", (0.014, 0.05), 0.085, (12, 6), 0.12, 0.19, 0.035),
+        (DATA / "cherry_truss.ttl", (0.007, 0.015 / 0.7), 0.04, (22, 12), 0.20, 0.23, 0.015),
     ],
     ids=["three-truss", "cherry-tomatoes"],
 )
 def test_skills_are_configured_from_the_plant_model(
-    model: object, radius_range: tuple[float, float], spacing: float, split_above: int,
+    model: object, radius_range: tuple[float, float], spacing: float,
+    split_above: tuple[int, int],
     near_side: float, near_axis: float, tolerance: float,
 ) -> None:
     wm = WorldModel()
@@ -49,7 +50,7 @@ def test_skills_are_configured_from_the_plant_model(
     perception = executors.perception(scan)
     assert perception.detector.config.radius_range == pytest.approx(radius_range)
     assert perception.cluster_distance == pytest.approx(spacing)
-    assert perception.split_above == split_above
+    assert (perception.split_above, perception.fewest) == split_above
     assert executors.scan_config(scan).near_side == pytest.approx(near_side)
     truss1 = wm.trusses(plant)[0]
     look = executors.look_config(look_request(wm, plant, skills["TargetedLook"], truss1.iri,

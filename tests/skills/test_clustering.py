@@ -84,3 +84,38 @@ def test_a_cluster_beyond_the_tomatoes_a_truss_carries_is_split_into_two_trusses
 def test_a_truss_within_the_tomato_slack_is_not_split() -> None:
     tomatoes = _truss_at(0.40, 11)
     assert [d.n_tomatoes for d in cluster_trusses(tomatoes, distance=0.08, split_above=12, typical=8)] == [11]
+
+
+# the region scan's 18 tomatoes of situation 2.1, episode 5: trusses 2 (10 tomatoes, centre at
+# z 0.668) and 3 (8 seen, at 0.864), the lowest of truss 3 near the top of truss 2 (mm-rounded)
+_STACKED = [
+    (0.807, -0.028, 0.567), (0.833, -0.027, 0.621), (0.824, -0.023, 0.771), (0.838, 0.03, 0.585),
+    (0.848, 0.025, 0.64), (0.865, -0.043, 0.671), (0.873, 0.043, 0.689), (0.878, -0.015, 0.718),
+    (0.906, 0.025, 0.78), (0.892, 0.022, 0.731), (0.908, -0.032, 0.756), (0.863, 0.044, 0.887),
+    (0.894, -0.024, 0.938), (0.851, -0.027, 0.867), (0.821, 0.032, 0.808), (0.924, 0.027, 0.955),
+    (0.836, -0.005, 0.823), (0.857, 0.034, 0.84),
+]
+
+
+def test_two_stacked_trusses_are_cut_into_parts_of_the_tomatoes_a_truss_carries() -> None:
+    # average linkage alone cuts them 5 / 13 (a part too small and one too big for a truss of
+    # 6-10 tomatoes); the cut that fits the model's counts is Ward's, between the trusses
+    parts = cluster_trusses(_STACKED, distance=0.085, split_above=12, typical=8, fewest=6)
+    assert [p.n_tomatoes for p in parts] == [10, 8]
+    assert abs(parts[0].position[2] - 0.668) < 0.01 and abs(parts[1].position[2] - 0.864) < 0.01
+
+
+def test_without_the_fewest_a_truss_carries_a_cut_too_big_for_a_truss_still_loses() -> None:
+    # a part of 13 is beyond split_above whatever the fewest: the cut that fits wins anyway
+    assert [p.n_tomatoes for p in cluster_trusses(
+        _STACKED, distance=0.085, split_above=12, typical=8)] == [10, 8]
+
+
+def test_a_cut_with_a_part_smaller_than_a_truss_gives_way_to_one_that_fits() -> None:
+    # one tomato fewer of each truss (9 and 7): average linkage cuts 5 / 11, both within
+    # split_above; only the fewest a truss carries (6) tells that 5 is not a truss
+    tomatoes = [p for i, p in enumerate(_STACKED) if i not in (7, 11)]
+    assert [p.n_tomatoes for p in cluster_trusses(
+        tomatoes, distance=0.085, split_above=12, typical=8)] == [5, 11]
+    assert [p.n_tomatoes for p in cluster_trusses(
+        tomatoes, distance=0.085, split_above=12, typical=8, fewest=6)] == [9, 7]
