@@ -664,6 +664,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (height = 3/4)")
     p.add_argument("--planner", choices=PLANNERS, default=DEFAULT_PLANNER,
                    help="how each task chooses its tests (as for run)")
+    p.add_argument("--settle", type=_positive_seconds, default=0.05, metavar="S",
+                   help="seconds a robot waits after its claim before reading the claims back "
+                        "(a claim whose write took more than half of it is given up); raise it "
+                        "for a server across a network")
+    p.add_argument("--liveness-timeout", type=_positive_seconds, default=10.0, metavar="S",
+                   help="a robot silent for longer (no heartbeat, one a second) has stopped: "
+                        "another robot reclaims its plant")
     p.set_defaults(func=cmd_row)
 
     # No options of its own (no prefix characters): every argument, dashes included, is clingo's.

@@ -253,6 +253,9 @@ def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
     if robots < 1:
         raise InputError(f"--robots {robots}: a row needs at least one robot")
     options = options or FleetOptions()
+    if options.stale_after < 3 * options.beat:  # else live robots would reclaim each other
+        raise InputError(f"--liveness-timeout {options.stale_after}: at least three heartbeats, "
+                         f"{3 * options.beat:g} s")
     if endpoint is None:
         with OxigraphServer() as server:
             return run_fleet(row, robots, server.url, options, work=work, prepare=prepare,
@@ -356,7 +359,8 @@ def cmd_row(args: argparse.Namespace) -> int:
     if not 0 <= args.episode < row.episodes:
         raise InputError(f"--episode {args.episode}: row {row.name!r} has episodes 0 to "
                          f"{row.episodes - 1}")
-    options = FleetOptions(episode=args.episode, width=args.width, planner=args.planner)
+    options = FleetOptions(episode=args.episode, width=args.width, planner=args.planner,
+                           settle=args.settle, stale_after=args.liveness_timeout)
     result = run_fleet(row, args.robots, args.endpoint, options,
                        on_message=_progress(len(row.plants)))
     report = row_report(result)

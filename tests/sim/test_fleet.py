@@ -149,6 +149,7 @@ def test_the_latency_is_the_median_and_95th_percentile_of_every_decision() -> No
 @pytest.mark.parametrize(("arguments", "message"), [
     (["--scenario", "no-such-row.toml", "--robots", "2"], "no-such-row.toml: no such row"),
     (["--scenario", str(ROW_6), "--robots", "1", "--episode", "5"], "--episode 5: row"),
+    (["--scenario", str(ROW_6), "--liveness-timeout", "2"], "--liveness-timeout 2.0: at least"),
 ])
 def test_bad_input_is_one_line(arguments: list[str], message: str,
                                capsys: pytest.CaptureFixture[str]) -> None:
