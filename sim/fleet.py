@@ -43,6 +43,10 @@ from reasoner.world_model.claims import ClaimBoard, RowTask, start_run
 from sim.row_scenario import RowScenario, load_row
 from sim.server import OxigraphServer, answers
 
+MAX_RELEASES = 5
+"""A robot whose claims are released this many times in a row stops: its server is too slow for
+the settle time (every claim would be released, and nothing worked)."""
+
 Work = Callable[..., Report]
 """One robot's visit of one plant: ``work(wm, row, plant, *, episode, owner, width, planner,
 on_step)`` returns the task's report (:func:`sim.row.work_plant`)."""
@@ -193,6 +197,7 @@ def robot_main(index: int, robots: int, endpoint: str, run: NamedNode, row: RowS
         names = {plant_iri(p.name): p.name for p in row.plants}
         start = (index - 1) * len(plants) // robots
         samples: list[float] = []
+        released = 0
         with _decision_timer(samples):
             while True:
                 now = assign(board.state(), plants, robot, stale_after=options.stale_after,
@@ -205,6 +210,10 @@ def robot_main(index: int, robots: int, endpoint: str, run: NamedNode, row: RowS
                 attempt = try_claim(board, now.next, plants, reclaims=now.reclaims,
                                     stale_after=options.stale_after, start=start,
                                     settle=options.settle)
+                released = released + 1 if attempt == "released" else 0
+                if released == MAX_RELEASES:
+                    raise StoreError(f"{released} claims in a row took longer to write than half "
+                                     f"the settle time ({options.settle} s): raise --settle")
                 if attempt != "won":
                     messages.put((attempt, index, names[now.next]))
                     continue

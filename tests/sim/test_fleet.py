@@ -179,3 +179,14 @@ def test_the_server_of_a_run_is_stopped_and_its_store_removed_after() -> None:
         store = server.location
         assert store.is_dir()
     assert not answers(server.url) and not store.exists()
+
+
+def test_a_settle_time_too_short_for_the_server_stops_the_robots_saying_so(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # every claim takes longer to write than half of 0.1 ms: each is released, none worked
+    assert main(["row", "--scenario", str(ROW_6), "--robots", "2", "--settle", "0.0001"]) == 1
+    last = capsys.readouterr().err.splitlines()[-1]
+    assert last.startswith("hypograph: error: the robots stopped with 6 plant(s) unfinished")
+    assert last.endswith("5 claims in a row took longer to write than half the settle time "
+                         "(0.0001 s): raise --settle")
