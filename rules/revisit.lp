@@ -24,9 +24,11 @@
 %                             lowering, +- the slack. The slot gets the next rank, the model's
 %                             spacing above the top known truss, lowered alike.
 %   instance_spacing(T1, T2, Lo, Hi)  T2 is the next truss above T1: known neighbours keep the
-%                             gap they were measured at (+- twice the slack) - a lowering moves
-%                             every truss by one shared offset, not each on its own; the slot
-%                             lies the model's spacing above the top.
+%                             gap they were measured at (+- the slack) - a lowering moves every
+%                             truss by one shared offset, not each on its own, so a detection
+%                             off by more (a truss seen in part, its centre towards the part
+%                             seen) is no localisation of that truss, and the task looks for it
+%                             again; the slot lies the model's spacing above the top.
 %   harvestable(T)            known truss T may be gone: a look that could see it and saw
 %                             nothing in its window says harvested (hypotheses.lp).
 %   instance_required(T)      the task must localise known truss T (or find it harvested); a new
@@ -68,7 +70,7 @@ instance_truss(T, R, Z - D - S, Z - C + S) :- known(T, Z), rank(T, R), drift(C, 
 instance_truss(New, R + 1, Z + L - D - S, Z + H - C + S) :-
     slot(New), top(T, Z), rank(T, R), sp(L, H), drift(C, D), slack(S).
 
-instance_spacing(T1, T2, Z2 - Z1 - 2 * S, Z2 - Z1 + 2 * S) :-
+instance_spacing(T1, T2, Z2 - Z1 - S, Z2 - Z1 + S) :-
     next_up(T1, T2), known(T1, Z1), known(T2, Z2), slack(S).
 instance_spacing(T, New, L, H) :- slot(New), top(T, _), sp(L, H).
 

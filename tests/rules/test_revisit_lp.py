@@ -39,10 +39,11 @@ def test_windows_of_a_revisited_plant(facts: str, expected: str) -> None:
 
 
 def test_known_neighbours_keep_their_measured_gap() -> None:
-    # one shared offset: t2 is 220 mm above t1 whatever the lowering, +- twice the slack
+    # one shared offset: t2 is 220 mm above t1 whatever the lowering, +- the slack (a truss
+    # seen in part 40 mm low is not taken for t1 when t2 is seen whole)
     result = run("revisit", None, WINDOWS)
     assert answers(result, "instance_spacing") == {answer(
-        "instance_spacing(t1,t2,150,290) instance_spacing(t2,t3,150,290) "
+        "instance_spacing(t1,t2,185,255) instance_spacing(t2,t3,185,255) "
         "instance_spacing(t3,t4,180,280)")}
 
 
