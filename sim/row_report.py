@@ -110,6 +110,7 @@ def row_report(result: FleetResult) -> Report:
                    "reclaimed": result.reclaims},
         "per_robot": [{"robot": i, "plants": worked[i], "exit": code}
                       for i, code in enumerate(result.exits, start=1)],
+        "errors": result.errors,
     }
 
 
@@ -145,4 +146,5 @@ def format_row_report(report: Report) -> str:
     ]
     lines += [f"  mismatch: plant {m['plant']}, {m['what']}: report {m['report']}, world model "
               f"{m['world_model']}" for m in w["mismatches"]]
+    lines += [f"error: {e}" for e in report["errors"]]
     return "\n".join(lines)

@@ -17,13 +17,14 @@ import pytest
 from pyoxigraph import NamedNode
 
 from reasoner.cli import main
+from reasoner.errors import SkillError
 from reasoner.report import Report
 from reasoner.vocabulary import plant_iri
 from reasoner.world_model import WorldModel
 from reasoner.world_model.claims import ClaimBoard, RowTask
 from sim.fleet import FleetOptions, FleetResult, robot_iri, run_fleet
 from sim.row import work_plant
-from sim.row_report import row_report
+from sim.row_report import format_row_report, row_report
 from sim.row_scenario import load_row
 from sim.server import OxigraphServer, answers, free_port
 
@@ -43,6 +44,17 @@ def _killed_on_its_second_plant(wm: WorldModel, row: Any, plant: str, *, owner: 
     if owner.value.endswith("-1") and _visits["count"] == 2:
         wm.start_task(plant, "killed", owner=owner)
         os.kill(os.getpid(), signal.SIGKILL)
+    return work_plant(wm, row, plant, owner=owner, **options)
+
+
+def _failing_on_its_first_plant(wm: WorldModel, row: Any, plant: str, *, owner: NamedNode,
+                                **options: Any) -> Report:
+    """Robot 1's first visit fails (its task is abandoned, as work_plant's would be); every
+    other visit is the real one."""
+    if owner.value.endswith("-1"):
+        task = wm.start_task(plant, "failed", owner=owner)
+        wm.abandon(task, "its run stopped: a simulated fault", owner=owner)
+        raise SkillError("a simulated fault")
     return work_plant(wm, row, plant, owner=owner, **options)
 
 
@@ -190,3 +202,17 @@ def test_a_settle_time_too_short_for_the_server_stops_the_robots_saying_so(
     assert last.startswith("hypograph: error: the robots stopped with 6 plant(s) unfinished")
     assert last.endswith("5 claims in a row took longer to write than half the settle time "
                          "(0.0001 s): raise --settle")
+
+
+def test_a_robot_that_fails_stops_and_the_other_finishes_the_row(endpoint: str) -> None:
+    row = load_row(ROW_6)
+    options = FleetOptions(width=160, beat=0.2, stale_after=1.5, deadline=120)
+    report = row_report(run_fleet(row, 2, endpoint, options, work=_failing_on_its_first_plant))
+    jsonschema.validate(report, SCHEMA)
+    assert report["errors"] == ["robot 1: a simulated fault"]
+    assert [r["exit"] for r in report["per_robot"]] == [1, 0]
+    assert [r["plants"] for r in report["per_robot"]] == [0, 6]
+    assert report["claims"]["reclaimed"] == 1
+    assert report["writes"]["unfinished_tasks"] == 1
+    assert report["writes"]["lost"] == report["writes"]["duplicated"] == 0
+    assert "error: robot 1: a simulated fault" in format_row_report(report).splitlines()
