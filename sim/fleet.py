@@ -32,7 +32,7 @@ from typing import Any
 from pyoxigraph import NamedNode
 
 from reasoner.assignment import assign, try_claim
-from reasoner.errors import HypographError, InputError, StoreError
+from reasoner.errors import HypographError, InputError, SkillError, StoreError
 from reasoner.planning import DEFAULT_PLANNER
 from reasoner.query_machine import QueryMachine
 from reasoner.report import Report
@@ -226,7 +226,9 @@ def robot_main(index: int, robots: int, endpoint: str, run: NamedNode, row: RowS
                 messages.put(("finished", index, _summary(wm, report, index, robot, samples)))
         heart.stopped.set()
     except BaseException as error:
-        messages.put(("error", index, f"robot {index}: {error}"))
+        what = str(error) if isinstance(error, HypographError | SkillError) \
+            else f"{type(error).__name__}: {error}"
+        messages.put(("error", index, f"robot {index}: {what}"))
         raise SystemExit(1) from None
 
 
