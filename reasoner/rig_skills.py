@@ -30,6 +30,7 @@ and what the world model records of a look that saw nothing between 0.3 and 0.5 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
@@ -41,7 +42,7 @@ from reasoner.records import DetectionRecord, ExecutionRecord, ViewpointRecord
 from reasoner.skill_request import LookOption, SkillRequest
 from skills.base import CameraRig, Skill
 from skills.errors import SkillError
-from skills.look_around import LookAroundConfig, LookAroundSkill
+from skills.look_around import LookAroundConfig, LookAroundSkill, in_region
 from skills.perception import DetectorConfig, TomatoDetector, TrussPerception
 from skills.scan import ScanConfig, ScanSkill
 from skills.types import MoveResult, RGBDImage, SkillResult, Vec3
@@ -235,9 +236,21 @@ class RigSkills:
         return self._run(skill, self.scan_config(request), request)
 
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
-        """Skill B around the requested predicted truss position."""
-        skill = LookAroundSkill(self.perception(request), keep_images=self.keep_images)
-        return self._run(skill, self.look_config(request), request)
+        """Skill B around the requested predicted truss position. The tomatoes of the earlier
+        executions' detections outside the region it looks in are known to its tracker: they
+        are other trusses', and seen again at the edge of its views they are not counted with
+        the truss it looks for (a look from one side at a truss sees the next one's lowest or
+        highest tomatoes, which single linkage would join to it)."""
+        config = self.look_config(request)
+        perception = dataclasses.replace(self.perception(request), known=self.elsewhere(config))
+        skill = LookAroundSkill(perception, keep_images=self.keep_images)
+        return self._run(skill, config, request)
+
+    def elsewhere(self, config: LookAroundConfig) -> tuple[Vec3, ...]:
+        """The tomatoes of the earlier executions' detections outside the region ``config``'s
+        look expects its truss in: other trusses' tomatoes."""
+        return tuple(t for result in self.results for d in result.detections
+                     if not in_region(config, d) for t in d.tomato_positions)
 
     def executors(self) -> dict[str, Callable[[SkillRequest], ExecutionRecord]]:
         """The executors, by the executor names of the skill descriptions."""

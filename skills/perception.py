@@ -149,6 +149,7 @@ class TrussPerception:
             from the world model's tomatoes per truss; None: never split).
         typical: tomatoes of a typical truss, for how many parts a merged cluster has.
         fewest: fewest tomatoes a truss carries, for where a merged cluster is cut.
+        known: tomatoes an earlier execution saw on other trusses (the tracker's ``known``).
     """
 
     detector: TomatoDetector = field(default_factory=TomatoDetector)
@@ -158,14 +159,15 @@ class TrussPerception:
     split_above: int | None = None
     typical: float | None = None
     fewest: int = 1
+    known: tuple[Vec3, ...] = ()
     _tracker: TomatoTracker = field(init=False)
 
     def __post_init__(self) -> None:
-        self._tracker = TomatoTracker(self.track_gate)
+        self._tracker = TomatoTracker(self.track_gate, self.known)
 
     def reset(self) -> None:
         """Forget all tracks (a new skill execution starts)."""
-        self._tracker = TomatoTracker(self.track_gate)
+        self._tracker = TomatoTracker(self.track_gate, self.known)
 
     def add_image(self, image: RGBDImage) -> None:
         """Detect the tomatoes in ``image`` and merge them into the tracks."""

@@ -11,7 +11,7 @@ from reasoner.rig_skills import RigSkills
 from reasoner.skill_request import look_request, scan_request
 from reasoner.world_model import WorldModel
 from skills.scan import ScanSkill
-from skills.types import MoveResult, RGBDImage, Vec3
+from skills.types import MoveResult, RGBDImage, SkillResult, TrussDetection, Vec3
 from tests.conftest import DATA
 
 
@@ -112,3 +112,19 @@ def test_a_look_from_chosen_viewpoints_drops_fragments_as_the_knowledge_driven_s
     assert rig.perception(chosen).min_tomatoes == 3
     # the paper planner's look sees every cluster, as the design-time perception does
     assert rig.perception(every).min_tomatoes == 2
+
+
+def test_a_look_knows_the_tomatoes_earlier_executions_saw_outside_its_region() -> None:
+    # a scan found a truss at 0.80 m and one at 0.60 m near the stem (at 0.95, 0): a look for
+    # truss 2 (0.50-0.70 m) knows the tomatoes of the one above as another truss's, not its own
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
+    rig = RigSkills(_OutOfReach())
+    above = TrussDetection((0.87, 0.0, 0.80), 0.05, 2, ((0.87, 0.0, 0.77), (0.87, 0.0, 0.83)))
+    inside = TrussDetection((0.87, 0.0, 0.60), 0.05, 2, ((0.87, 0.0, 0.57), (0.87, 0.0, 0.63)))
+    rig.results.append(SkillResult("A", (), (inside, above), (), None))
+    config = rig.look_config(look_request(wm, plant, skill, wm.trusses(plant)[1].iri,
+                                          (0.50, 0.70)))
+    assert rig.elsewhere(config) == above.tomato_positions

@@ -112,3 +112,17 @@ def test_without_disputed_detections_the_same_episode_ends_undetermined(
         path.write_text(todo[0].text, encoding="utf-8")
     report = run_episode(*TWO_MATCHINGS, width=WIDTH, planner="infogain")
     assert report["status"] == "undetermined"
+
+
+@pytest.mark.parametrize(("scenario", "episode"), [("situation_2_1", 5), ("situation_3_3", 18)],
+                         ids=["stacked-trusses-cut-by-counts", "neighbour-tomatoes-known"])
+def test_a_look_from_one_side_does_not_take_the_next_truss_s_tomatoes(
+    scenario: str, episode: int,
+) -> None:
+    # 2.1 episode 5: the scan's merged cluster of trusses 2 and 3 was cut 5 / 13 (average
+    # linkage), and the look at truss 3 then saw part of truss 2 with it (8.7 cm off); cut by
+    # the model's counts it is 10 / 8. 3.3 episode 18: the look at the leaf-hidden truss 2 saw
+    # truss 3's lowest tomatoes with it (7 cm off); those the scan saw on truss 3 are now its
+    report = run_episode(scenario, episode, width=WIDTH, planner="infogain")
+    assert report["status"] == "done"
+    assert _localised(report, scenario, episode)

@@ -119,3 +119,13 @@ def test_a_cut_with_a_part_smaller_than_a_truss_gives_way_to_one_that_fits() -> 
         tomatoes, distance=0.085, split_above=12, typical=8)] == [5, 11]
     assert [p.n_tomatoes for p in cluster_trusses(
         tomatoes, distance=0.085, split_above=12, typical=8, fewest=6)] == [9, 7]
+
+
+def test_an_observation_of_a_known_tomato_starts_no_track():
+    # a tomato an earlier execution saw on another truss, seen again within the gate, is that
+    # tomato: it joins no track of this execution; one beyond the gate is a new tomato
+    tracker = TomatoTracker(gate=0.03, known=[(1.0, 0.0, 0.7)])
+    tracker.update([Seen((1.02, 0.0, 0.7)), Seen((1.0, 0.0, 0.5))])
+    tracker.update([Seen((1.0, 0.0, 0.66)), Seen((1.01, 0.0, 0.5))])
+    tracks = tracker.tracks()
+    assert [(round(t.position[2], 2), t.hits) for t in tracks] == [(0.5, 2), (0.66, 1)]
