@@ -17,7 +17,7 @@ import pytest
 from pyoxigraph import NamedNode
 
 from reasoner.cli import main
-from reasoner.errors import SkillError
+from reasoner.errors import HypographError, SkillError
 from reasoner.report import Report
 from reasoner.vocabulary import plant_iri
 from reasoner.world_model import WorldModel
@@ -194,14 +194,16 @@ def test_the_server_of_a_run_is_stopped_and_its_store_removed_after() -> None:
 
 
 def test_a_settle_time_too_short_for_the_server_stops_the_robots_saying_so(
-    capsys: pytest.CaptureFixture[str],
+    endpoint: str,
 ) -> None:
     # every claim takes longer to write than half of 0.1 ms: each is released, none worked
-    assert main(["row", "--scenario", str(ROW_6), "--robots", "2", "--settle", "0.0001"]) == 1
-    last = capsys.readouterr().err.splitlines()[-1]
-    assert last.startswith("hypograph: error: the robots stopped with 6 plant(s) unfinished")
-    assert last.endswith("5 claims in a row took longer to write than half the settle time "
-                         "(0.0001 s): raise --settle")
+    options = FleetOptions(width=160, settle=0.0001, deadline=120)
+    with pytest.raises(HypographError) as stop:
+        run_fleet(load_row(ROW_6), 2, endpoint, options)
+    message = str(stop.value)
+    assert message.startswith("the robots stopped with 6 plant(s) unfinished")
+    assert message.endswith("5 claims in a row took longer to write than half the settle time "
+                            "(0.0001 s): raise --settle")
 
 
 def test_a_robot_that_fails_stops_and_the_other_finishes_the_row(endpoint: str) -> None:
