@@ -42,6 +42,16 @@ LookOptions = Callable[[SkillRequest], Sequence[LookOption]]
 """The viewpoint sets a look could use, from the skill executors (geometry only)."""
 
 
+def matched_elsewhere(wm: WorldModel, task: NamedNode, request: SkillRequest) -> tuple[Vec3, ...]:
+    """Where the detections are (robot frame) that the hypothesis a look is made under matches to
+    other trusses than the one it looks for: their tomatoes, seen again from the look's side,
+    are theirs (``SkillRequest.others``). Nothing for a scan, or a look under no hypothesis."""
+    if request.hypothesis is None or request.truss is None:
+        return ()
+    others = {d for d, t in wm.associations(request.hypothesis).items() if t != request.truss}
+    return tuple(d.position for d in wm.detections(task) if d.iri in others)
+
+
 def travel(path: Sequence[Vec3]) -> float:
     """Length (m) of the straight lines between successive camera positions of ``path``."""
     return sum(math.dist(a, b) for a, b in itertools.pairwise(path))

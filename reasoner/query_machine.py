@@ -33,6 +33,7 @@ from reasoner.planning import (
     LookOptions,
     confirm_option_facts,
     look_option_facts,
+    matched_elsewhere,
     view_set_term,
 )
 from reasoner.records import ExecutionRecord, LookedRegion, SkillDescription
@@ -466,7 +467,8 @@ class QueryMachine:
                              f"({request.skill.executor!r})")
         what = request.skill.label + (f" for {local_name(request.truss)}"
                                       if request.truss is not None else "")
-        record = executor(request)
+        record = executor(dataclasses.replace(
+            request, others=matched_elsewhere(self.wm, task, request)))
         again, better = self.reobservations(task, record, request.confirms)
         record.detections = [
             dataclasses.replace(det, reobserves=again.get(i), supersedes=better.get(i))

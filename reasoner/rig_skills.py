@@ -42,7 +42,7 @@ from reasoner.records import DetectionRecord, ExecutionRecord, ViewpointRecord
 from reasoner.skill_request import LookOption, SkillRequest
 from skills.base import CameraRig, Skill
 from skills.errors import SkillError
-from skills.look_around import LookAroundConfig, LookAroundSkill, in_region
+from skills.look_around import LookAroundConfig, LookAroundSkill
 from skills.perception import DetectorConfig, TomatoDetector, TrussPerception
 from skills.scan import ScanConfig, ScanSkill
 from skills.types import MoveResult, RGBDImage, SkillResult, Vec3
@@ -162,8 +162,7 @@ class RigSkills:
             options["cluster_distance"] = shape.tomato_spacing
         if shape.tomatoes is not None and self.split_merged:
             fewest, most = shape.tomatoes
-            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2,
-                        "fewest": fewest}
+            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2}
         if shape.tomatoes is not None and (request.bands is not None or request.views is not None):
             # the knowledge-driven scan, or a look from the viewpoints the information-gain
             # planner chose: a cluster of fewer than half the tomatoes a truss carries is a
@@ -237,20 +236,21 @@ class RigSkills:
 
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
         """Skill B around the requested predicted truss position. The tomatoes of the earlier
-        executions' detections outside the region it looks in are known to its tracker: they
-        are other trusses', and seen again at the edge of its views they are not counted with
-        the truss it looks for (a look from one side at a truss sees the next one's lowest or
-        highest tomatoes, which single linkage would join to it)."""
+        executions' detections that the look's hypothesis matches to other trusses
+        (``request.others``) are known to its tracker: seen again at the edge of its views they
+        are not counted with the truss it looks for (a look from one side at a truss sees the
+        next one's lowest or highest tomatoes, which single linkage would join to it)."""
         config = self.look_config(request)
-        perception = dataclasses.replace(self.perception(request), known=self.elsewhere(config))
+        perception = dataclasses.replace(self.perception(request), known=self.elsewhere(request))
         skill = LookAroundSkill(perception, keep_images=self.keep_images)
         return self._run(skill, config, request)
 
-    def elsewhere(self, config: LookAroundConfig) -> tuple[Vec3, ...]:
-        """The tomatoes of the earlier executions' detections outside the region ``config``'s
-        look expects its truss in: other trusses' tomatoes."""
+    def elsewhere(self, request: SkillRequest) -> tuple[Vec3, ...]:
+        """The tomatoes of the earlier executions' detections at ``request.others``: other
+        trusses' tomatoes (a detection is where the world model recorded it, to a micrometre)."""
         return tuple(t for result in self.results for d in result.detections
-                     if not in_region(config, d) for t in d.tomato_positions)
+                     if any(math.dist(d.position, p) < 1e-6 for p in request.others)
+                     for t in d.tomato_positions)
 
     def executors(self) -> dict[str, Callable[[SkillRequest], ExecutionRecord]]:
         """The executors, by the executor names of the skill descriptions."""

@@ -50,7 +50,8 @@ class SkillRequest:
     model's trusses can be; ``azimuths`` (radians about the stem, 0 towards the robot) narrows a
     look to some of its viewpoints, as the information-gain planner chose, and ``views`` names
     them as the rules do (``side(-50)``); ``confirms`` is the weak detection a look is aimed at,
-    to see its truss better (``rules/quality.lp``).
+    to see its truss better (``rules/quality.lp``). ``others`` are where the detections are
+    (robot frame) that ``hypothesis`` matches to other trusses than ``truss``.
     """
 
     skill: SkillDescription
@@ -67,6 +68,7 @@ class SkillRequest:
     azimuths: tuple[float, ...] | None = None
     views: str | None = None
     confirms: NamedNode | None = None
+    others: tuple[Vec3, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -8,11 +8,12 @@ strays.
 Knowledge-driven splitting: when the world model says how many tomatoes a truss carries, a
 cluster with clearly more (``split_above``) is two or more trusses merged; it is cut into
 ``round(n / typical)`` clusters on its own tomatoes. Average linkage cuts it first; if one of its
-parts carries fewer tomatoes than a truss does (``fewest``) or more than ``split_above``, the cut
-is not two trusses, and Ward's linkage (which keeps each part compact about its centre) cuts it
-instead when its parts fit better: two trusses hanging one above the other, the upper one's
-lowest tomatoes near the lower one's top, are cut through their middle by average linkage (5 and
-13 tomatoes) where Ward's cuts them between (10 and 8).
+parts still carries more than ``split_above``, that part is not one truss, and Ward's linkage
+(which keeps each part compact about its centre) cuts it instead when fewer of its tomatoes lie
+beyond: two trusses hanging one above the other, the upper one's lowest tomatoes near the lower
+one's top, are cut through their middle by average linkage (5 and 13 tomatoes) where Ward's cuts
+them between (10 and 8). A part with fewer tomatoes than a truss carries tells nothing: it may be
+a truss a leaf hides in part.
 """
 
 from __future__ import annotations
@@ -38,10 +39,10 @@ def _detection(members: npt.NDArray[np.float64]) -> TrussDetection:
 
 
 def split_merged(
-    members: npt.NDArray[np.float64], split_above: int, typical: float, fewest: int = 1,
+    members: npt.NDArray[np.float64], split_above: int, typical: float,
 ) -> list[npt.NDArray[np.float64]]:
     """Cut a cluster of more than ``split_above`` tomatoes into trusses of about ``typical``,
-    each of ``fewest`` to ``split_above`` tomatoes if a cut (average, else Ward's) gives that."""
+    none of more than ``split_above`` if a cut (average, else Ward's) gives that."""
     if len(members) <= split_above:
         return [members]
     parts = max(2, round(len(members) / typical))
@@ -50,17 +51,16 @@ def split_merged(
         labels = fcluster(linkage(members, method=method), t=parts, criterion="maxclust")
         cuts.append([members[labels == label] for label in np.unique(labels)])
 
-    def misfit(cut: list[npt.NDArray[np.float64]]) -> int:
-        """Tomatoes the parts carry beyond the range a truss may carry."""
-        return sum(max(0, fewest - len(part), len(part) - split_above) for part in cut)
+    def excess(cut: list[npt.NDArray[np.float64]]) -> int:
+        """Tomatoes the parts carry beyond the most a truss may carry."""
+        return sum(max(0, len(part) - split_above) for part in cut)
 
-    return min(cuts, key=misfit)
+    return min(cuts, key=excess)
 
 
 def cluster_trusses(
     tomatoes: list[Vec3], *, distance: float, min_tomatoes: int = 2,
     method: str = "single", split_above: int | None = None, typical: float | None = None,
-    fewest: int = 1,
 ) -> list[TrussDetection]:
     """Truss detections from tomato centres (robot frame), lowest truss first.
 
@@ -72,7 +72,6 @@ def cluster_trusses(
         method: scipy linkage method ("single", "average", ...).
         split_above: a cluster with more tomatoes than this is split (None: never).
         typical: tomatoes of a typical truss, for the number of parts (default split_above).
-        fewest: fewest tomatoes a truss carries: a part of a cut with fewer is not a truss.
     """
     points = np.asarray(tomatoes, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0:
@@ -85,6 +84,6 @@ def cluster_trusses(
     for label in np.unique(labels):
         members = points[labels == label]
         parts = [members] if split_above is None else split_merged(
-            members, split_above, typical or float(split_above), fewest)
+            members, split_above, typical or float(split_above))
         detections += [_detection(part) for part in parts if len(part) >= min_tomatoes]
     return sorted(detections, key=lambda d: d.position[2])

@@ -100,12 +100,7 @@ class LookAroundSkill(Skill[LookAroundConfig]):
 
     def in_region(self, detection: TrussDetection) -> bool:
         """True if ``detection`` lies near the stem within the predicted height range."""
-        return in_region(self.config, detection)
-
-
-def in_region(config: LookAroundConfig, detection: TrussDetection) -> bool:
-    """True if ``detection`` lies in the region where ``config``'s look expects its truss: near
-    the stem within the predicted height range."""
-    x, y, z = detection.position
-    near = math.hypot(x - config.stem_axis[0], y - config.stem_axis[1]) <= config.radius
-    return near and config.z_low - config.tolerance <= z <= config.z_high + config.tolerance
+        c = self.config
+        x, y, z = detection.position
+        near = math.hypot(x - c.stem_axis[0], y - c.stem_axis[1]) <= c.radius
+        return near and c.z_low - c.tolerance <= z <= c.z_high + c.tolerance

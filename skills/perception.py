@@ -148,7 +148,6 @@ class TrussPerception:
         split_above: a cluster of more tomatoes is two trusses merged and is split (configured
             from the world model's tomatoes per truss; None: never split).
         typical: tomatoes of a typical truss, for how many parts a merged cluster has.
-        fewest: fewest tomatoes a truss carries, for where a merged cluster is cut.
         known: tomatoes an earlier execution saw on other trusses (the tracker's ``known``).
     """
 
@@ -158,7 +157,6 @@ class TrussPerception:
     min_tomatoes: int = 2
     split_above: int | None = None
     typical: float | None = None
-    fewest: int = 1
     known: tuple[Vec3, ...] = ()
     _tracker: TomatoTracker = field(init=False)
 
@@ -181,7 +179,7 @@ class TrussPerception:
         """The tracks clustered into truss detections."""
         return cluster_trusses(self.tomatoes(), distance=self.cluster_distance,
                                min_tomatoes=self.min_tomatoes, split_above=self.split_above,
-                               typical=self.typical, fewest=self.fewest)
+                               typical=self.typical)
 
 
 def _depth_edges(depth: FloatArray, jump: float) -> BoolArray:

@@ -31,14 +31,13 @@ class _OutOfReach:
 @pytest.mark.parametrize(
     ("model", "radius_range", "spacing", "split_above", "near_side", "near_axis", "tolerance"),
     [
-        ("three_truss", (0.014, 0.05), 0.085, (12, 6), 0.12, 0.19, 0.035),
-        (DATA / "cherry_truss.ttl", (0.007, 0.015 / 0.7), 0.04, (22, 12), 0.20, 0.23, 0.015),
+        ("three_truss", (0.014, 0.05), 0.085, 12, 0.12, 0.19, 0.035),
+        (DATA / "cherry_truss.ttl", (0.007, 0.015 / 0.7), 0.04, 22, 0.20, 0.23, 0.015),
     ],
     ids=["three-truss", "cherry-tomatoes"],
 )
 def test_skills_are_configured_from_the_plant_model(
-    model: object, radius_range: tuple[float, float], spacing: float,
-    split_above: tuple[int, int],
+    model: object, radius_range: tuple[float, float], spacing: float, split_above: int,
     near_side: float, near_axis: float, tolerance: float,
 ) -> None:
     wm = WorldModel()
@@ -50,7 +49,7 @@ def test_skills_are_configured_from_the_plant_model(
     perception = executors.perception(scan)
     assert perception.detector.config.radius_range == pytest.approx(radius_range)
     assert perception.cluster_distance == pytest.approx(spacing)
-    assert (perception.split_above, perception.fewest) == split_above
+    assert perception.split_above == split_above
     assert executors.scan_config(scan).near_side == pytest.approx(near_side)
     truss1 = wm.trusses(plant)[0]
     look = executors.look_config(look_request(wm, plant, skills["TargetedLook"], truss1.iri,
@@ -114,17 +113,18 @@ def test_a_look_from_chosen_viewpoints_drops_fragments_as_the_knowledge_driven_s
     assert rig.perception(every).min_tomatoes == 2
 
 
-def test_a_look_knows_the_tomatoes_earlier_executions_saw_outside_its_region() -> None:
-    # a scan found a truss at 0.80 m and one at 0.60 m near the stem (at 0.95, 0): a look for
-    # truss 2 (0.50-0.70 m) knows the tomatoes of the one above as another truss's, not its own
+def test_a_look_knows_the_tomatoes_of_the_detections_matched_to_other_trusses() -> None:
+    # a scan found clusters at 0.80 m and 0.60 m; the look's hypothesis matches the one at
+    # 0.80 m to another truss (request.others): its tomatoes are known to the look, not the other's
     wm = WorldModel()
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
     skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
     rig = RigSkills(_OutOfReach())
     above = TrussDetection((0.87, 0.0, 0.80), 0.05, 2, ((0.87, 0.0, 0.77), (0.87, 0.0, 0.83)))
-    inside = TrussDetection((0.87, 0.0, 0.60), 0.05, 2, ((0.87, 0.0, 0.57), (0.87, 0.0, 0.63)))
-    rig.results.append(SkillResult("A", (), (inside, above), (), None))
-    config = rig.look_config(look_request(wm, plant, skill, wm.trusses(plant)[1].iri,
-                                          (0.50, 0.70)))
-    assert rig.elsewhere(config) == above.tomato_positions
+    below = TrussDetection((0.87, 0.0, 0.60), 0.05, 2, ((0.87, 0.0, 0.57), (0.87, 0.0, 0.63)))
+    rig.results.append(SkillResult("A", (), (below, above), (), None))
+    request = look_request(wm, plant, skill, wm.trusses(plant)[1].iri, (0.50, 0.70))
+    assert rig.elsewhere(request) == ()
+    assert rig.elsewhere(dataclasses.replace(request, others=(above.position,))) == \
+        above.tomato_positions

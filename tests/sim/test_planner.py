@@ -114,15 +114,21 @@ def test_without_disputed_detections_the_same_episode_ends_undetermined(
     assert report["status"] == "undetermined"
 
 
-@pytest.mark.parametrize(("scenario", "episode"), [("situation_2_1", 5), ("situation_3_3", 18)],
-                         ids=["stacked-trusses-cut-by-counts", "neighbour-tomatoes-known"])
-def test_a_look_from_one_side_does_not_take_the_next_truss_s_tomatoes(
-    scenario: str, episode: int,
+@pytest.mark.parametrize(
+    ("scenario", "episode", "planner"),
+    [("situation_2_1", 5, "infogain"), ("situation_3_3", 18, "infogain"),
+     ("situation_5_1", 12, "paper")],
+    ids=["stacked-trusses-cut-by-counts", "other-truss-tomatoes-known", "outlier-is-no-other-truss"])
+def test_a_look_does_not_take_the_next_truss_s_tomatoes(
+    scenario: str, episode: int, planner: str,
 ) -> None:
     # 2.1 episode 5: the scan's merged cluster of trusses 2 and 3 was cut 5 / 13 (average
     # linkage), and the look at truss 3 then saw part of truss 2 with it (8.7 cm off); cut by
-    # the model's counts it is 10 / 8. 3.3 episode 18: the look at the leaf-hidden truss 2 saw
-    # truss 3's lowest tomatoes with it (7 cm off); those the scan saw on truss 3 are now its
-    report = run_episode(scenario, episode, width=WIDTH, planner="infogain")
+    # the model's counts it is 10 / 8. 3.3 episode 18: the look from one side at the leaf-hidden
+    # truss 2 saw truss 3's lowest tomatoes with it (7 cm off); those the scan saw on truss 3,
+    # which the look's hypothesis matches, are truss 3's now. 5.1 episode 12: a look at truss 2
+    # sees again 3 of its tomatoes that an earlier look found below its range; the hypothesis
+    # leaves that cluster out, so they are no other truss's and still count
+    report = run_episode(scenario, episode, width=WIDTH, planner=planner)
     assert report["status"] == "done"
     assert _localised(report, scenario, episode)

@@ -97,28 +97,20 @@ _STACKED = [
 ]
 
 
-def test_two_stacked_trusses_are_cut_into_parts_of_the_tomatoes_a_truss_carries() -> None:
-    # average linkage alone cuts them 5 / 13 (a part too small and one too big for a truss of
-    # 6-10 tomatoes); the cut that fits the model's counts is Ward's, between the trusses
-    parts = cluster_trusses(_STACKED, distance=0.085, split_above=12, typical=8, fewest=6)
+def test_two_stacked_trusses_are_cut_into_parts_of_no_more_than_a_truss_carries() -> None:
+    # average linkage alone cuts them 5 / 13 (13: beyond the 10 + 2 a truss of 6-10 tomatoes
+    # may show); Ward's cut, between the trusses, leaves no part beyond
+    parts = cluster_trusses(_STACKED, distance=0.085, split_above=12, typical=8)
     assert [p.n_tomatoes for p in parts] == [10, 8]
     assert abs(parts[0].position[2] - 0.668) < 0.01 and abs(parts[1].position[2] - 0.864) < 0.01
 
 
-def test_without_the_fewest_a_truss_carries_a_cut_too_big_for_a_truss_still_loses() -> None:
-    # a part of 13 is beyond split_above whatever the fewest: the cut that fits wins anyway
-    assert [p.n_tomatoes for p in cluster_trusses(
-        _STACKED, distance=0.085, split_above=12, typical=8)] == [10, 8]
-
-
-def test_a_cut_with_a_part_smaller_than_a_truss_gives_way_to_one_that_fits() -> None:
-    # one tomato fewer of each truss (9 and 7): average linkage cuts 5 / 11, both within
-    # split_above; only the fewest a truss carries (6) tells that 5 is not a truss
+def test_a_cut_with_a_part_smaller_than_a_truss_stays_average_linkage_s() -> None:
+    # one tomato fewer of each truss (9 and 7): average linkage cuts 5 / 11, no part beyond a
+    # truss; a part of 5 may be a truss hidden in part, so that cut stands
     tomatoes = [p for i, p in enumerate(_STACKED) if i not in (7, 11)]
     assert [p.n_tomatoes for p in cluster_trusses(
         tomatoes, distance=0.085, split_above=12, typical=8)] == [5, 11]
-    assert [p.n_tomatoes for p in cluster_trusses(
-        tomatoes, distance=0.085, split_above=12, typical=8, fewest=6)] == [9, 7]
 
 
 def test_an_observation_of_a_known_tomato_starts_no_track():
