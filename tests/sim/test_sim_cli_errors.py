@@ -112,7 +112,8 @@ def test_an_experiment_whose_episodes_all_fail_says_so_and_exits_1(
 ) -> None:
     # --width 0 is refused by the parser; below it, every episode fails on the camera
     args = argparse.Namespace(quick=False, episodes=2, width=0, out=str(tmp_path), situations="1",
-                              jobs=1, design_time_perception=False, planner="paper")
+                              jobs=1, scheduler=None, design_time_perception=False,
+                              planner="paper")
     assert experiment.cmd_experiment(args) == 1
     captured = capsys.readouterr()
     first = "1#0: InputError: image size 0x0: the width must be 16 to 1280 pixels"
