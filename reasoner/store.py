@@ -33,6 +33,7 @@ from __future__ import annotations
 import contextlib
 import http.client
 import json
+import os
 import select
 import socket
 import ssl
@@ -448,6 +449,7 @@ class _Connection:
         self.host = parts.hostname or ""
         self.port = parts.port or (443 if self.https else 80)
         self.sock: socket.socket | None = None
+        self.pid = os.getpid()  # a forked child opens its own (closing a copy is harmless)
 
     def is_open(self) -> bool:
         """Whether a kept connection is there and looks usable: an idle connection with
@@ -550,7 +552,9 @@ class RemoteStore:
             self._local.__dict__.setdefault("connections", {}))
         key = (parts.scheme, parts.netloc)
         connection = connections.get(key)
-        if connection is None:
+        if connection is None or connection.pid != os.getpid():
+            if connection is not None:  # inherited by a fork: the parent's, to drop, not to share
+                connection.close()
             connection = connections[key] = _Connection(parts)
             with self._lock:
                 self._open.add(connection)

@@ -5,6 +5,7 @@ read answer behind for the next."""
 
 from __future__ import annotations
 
+import os
 import socket
 import socketserver
 import threading
@@ -149,3 +150,21 @@ def test_a_query_cut_off_at_its_bound_leaves_the_connection_clean(endpoint: str)
     with pytest.raises(QueryError, match=r"ran past its 0\.3 s time bound"):
         store.select(cross, timeout=0.3)
     assert store.select(SELECT_ONE, timeout=5)[1] == [{"n": ox.Literal(1)}]
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+def test_a_forked_child_opens_its_own_connection(
+        fake: Callable[[Callable[[int], str]], FakeEndpoint]) -> None:
+    server = fake(lambda k: "answer")
+    store = RemoteStore(server.url)
+    child = os.fork()
+    if child == 0:  # the child: one query, on a connection of its own, and out
+        ok = False
+        try:
+            ok = store.select(SELECT_ONE)[1] == [{"n": ox.Literal("1")}]
+        finally:
+            os._exit(0 if ok else 1)
+    _, status = os.waitpid(child, 0)
+    assert os.waitstatus_to_exitcode(status) == 0
+    assert store.select(SELECT_ONE)[1] == [{"n": ox.Literal("1")}]  # the parent's still works
+    assert (server.connections, len(server.requests)) == (2, 3)
