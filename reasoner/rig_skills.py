@@ -168,6 +168,9 @@ class RigSkills:
             # planner chose: a cluster of fewer than half the tomatoes a truss carries is a
             # fragment (at the edge of a view, or of a truss seen in part), not a truss to match
             options["min_tomatoes"] = max(2, math.ceil(shape.tomatoes[0] / 2))
+        if shape.tomatoes is not None and request.target is not None:
+            # a targeted look at a truss a leaf may cut in parts: its fragments are one truss
+            options["fragments"] = shape.tomatoes
         return TrussPerception(**options)
 
     def scan_config(self, request: SkillRequest) -> ScanConfig:
@@ -180,8 +183,12 @@ class RigSkills:
         if request.bands is not None and request.shape.tomato_radius is not None:
             # a window bounds where truss centres can be: beyond it, a tomato of the model's size
             options["margin"] = request.shape.tomato_radius[1]
+        if request.clear and request.shape.tomato_radius is not None:
+            # blocked: something nearer than the near side of a tomato hanging in the window
+            options["clearance"] = request.shape.tomato_radius[1]
         return ScanConfig(stem_axis=request.stem_axis, z_low=request.z_low, z_high=request.z_high,
-                          fov=self.rig.fov(), bands=request.bands, **options)
+                          fov=self.rig.fov(), bands=request.bands,
+                          windows=tuple(w for w, _ in request.clear), **options)
 
     def look_config(self, request: SkillRequest) -> LookAroundConfig:
         """Skill B's configuration: the predicted position and range; a detection counts as the
@@ -232,7 +239,12 @@ class RigSkills:
     def scan(self, request: SkillRequest) -> ExecutionRecord:
         """Skill A over the requested region of interest."""
         skill = ScanSkill(self.perception(request), keep_images=self.keep_images)
-        return self._run(skill, self.scan_config(request), request)
+        record = self._run(skill, self.scan_config(request), request)
+        # a known truss's window seen clear and empty: negative evidence though seen from the
+        # front only, as no leaf stood there (evidence.lp counts it as a look all around)
+        seen = set(self.results[-1].clear_windows)
+        record.empty = [heights for window, heights in request.clear if window.name in seen]
+        return record
 
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
         """Skill B around the requested predicted truss position. The tomatoes of the earlier

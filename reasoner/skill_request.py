@@ -10,7 +10,7 @@ from pyoxigraph import NamedNode
 
 from reasoner.records import ModelTruss, SkillDescription
 from reasoner.world_model import WorldModel
-from skills.types import Vec3
+from skills.types import Vec3, Window
 
 TOMATO_TOLERANCE = 2
 """Tomatoes a cluster may count beyond the most a truss carries before it is taken for two
@@ -52,6 +52,10 @@ class SkillRequest:
     them as the rules do (``side(-50)``); ``confirms`` is the weak detection a look is aimed at,
     to see its truss better (``rules/quality.lp``). ``others`` are where the detections are
     (robot frame) that ``hypothesis`` matches to other trusses than ``truss``.
+    ``clear`` pairs each window a scan checks
+    to be seen clear (robot frame: where a known truss of a revisited plant hangs, its tomatoes
+    over the heights its window allows) with the window of truss centres it stands for (plant
+    frame), which a scan that saw it clear and empty records as seen empty.
     """
 
     skill: SkillDescription
@@ -69,6 +73,7 @@ class SkillRequest:
     views: str | None = None
     confirms: NamedNode | None = None
     others: tuple[Vec3, ...] = ()
+    clear: tuple[tuple[Window, tuple[float, float]], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -140,7 +145,26 @@ def scan_request(wm: WorldModel, plant: str, skill: SkillDescription, *,
         bands = tuple(sorted((wm.stem_point(plant, t.z_min)[2], wm.stem_point(plant, t.z_max)[2])
                              for t in trusses if t.iri in required)) or None
     return SkillRequest(skill, plant, _stem_axis(wm, plant), low, high,
-                        shape=truss_shape(trusses), bands=bands)
+                        shape=truss_shape(trusses), bands=bands, clear=_clear(wm, plant))
+
+
+def _clear(wm: WorldModel, plant: str) -> tuple[tuple[Window, tuple[float, float]], ...]:
+    """The windows a scan of a revisited plant checks to be seen clear: each harvestable known
+    truss where it was measured, its tomatoes (a tomato radius of the model beyond its centre)
+    over the heights its window allows now."""
+    known = wm.known_positions(plant)
+    harvestable = set(wm.harvestable(plant))
+    out = []
+    for t in wm.trusses(plant):
+        if t.iri not in known or t.iri not in harvestable or t.tomato_radius_max is None:
+            continue
+        x, y, _ = known[t.iri]
+        radius = t.tomato_radius_max
+        low = wm.to_robot_frame(plant, (x, y, t.z_min))
+        high = wm.to_robot_frame(plant, (x, y, t.z_max))
+        window = Window(t.iri.value, (low[0], low[1]), low[2] - radius, high[2] + radius, radius)
+        out.append((window, (t.z_min, t.z_max)))
+    return tuple(out)
 
 
 def look_request(

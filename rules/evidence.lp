@@ -14,14 +14,18 @@
 %   empty(E, Lo, Hi)          optional: and saw no truss there.
 %   view_set(E, V)            optional: the look of E used viewpoint set V: arc (all the look's
 %                             viewpoints, around the truss) or side(D) (one viewpoint, from
-%                             azimuth D degrees). A region without one counts as arc.
+%                             azimuth D degrees). A region without one counts as arc: so does
+%                             the window of a known truss that a region scan saw empty and
+%                             clear from the front - the depth there reached where the truss
+%                             hung, nothing nearer (skills/scan.py) - so no leaf hid it.
 %
 % Output
 %   one_sided(E)              the look of E saw from one side only.
 %   evident(E, Lo, Hi)        negative evidence: heights seen empty from more than one side, so
 %                             that a leaf hiding a truss from one side cannot fake it - by a look
 %                             all around (E a region), or by one-sided looks from two sides
-%                             (E = both(E1, E2), where both saw nothing).
+%                             (E = both(E1, E2), where both saw nothing) - or seen empty and
+%                             clear, where no leaf stood in front.
 %   region(E, Lo, Hi)         a region some look covered (looked, or seen empty as evidence).
 %   inside(X, E)              the range of X lies inside region E: its largest lower bound
 %                             reaches E's bottom and its smallest upper bound stays within E's top,

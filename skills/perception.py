@@ -21,7 +21,7 @@ from scipy import ndimage
 
 from skills.clustering import cluster_trusses
 from skills.tracking import TomatoTracker
-from skills.types import RGBDImage, TrussDetection, Vec3
+from skills.types import RGBDImage, TrussDetection, Vec3, Window
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -149,6 +149,8 @@ class TrussPerception:
             from the world model's tomatoes per truss; None: never split).
         typical: tomatoes of a typical truss, for how many parts a merged cluster has.
         known: tomatoes an earlier execution saw on other trusses (the tracker's ``known``).
+        fragments: fewest and most tomatoes a truss carries, to join the fragments of one seen
+            in parts (None: never).
     """
 
     detector: TomatoDetector = field(default_factory=TomatoDetector)
@@ -158,6 +160,7 @@ class TrussPerception:
     split_above: int | None = None
     typical: float | None = None
     known: tuple[Vec3, ...] = ()
+    fragments: tuple[int, int] | None = None
     _tracker: TomatoTracker = field(init=False)
 
     def __post_init__(self) -> None:
@@ -179,7 +182,39 @@ class TrussPerception:
         """The tracks clustered into truss detections."""
         return cluster_trusses(self.tomatoes(), distance=self.cluster_distance,
                                min_tomatoes=self.min_tomatoes, split_above=self.split_above,
-                               typical=self.typical)
+                               typical=self.typical, fragments=self.fragments)
+
+
+def window_samples(window: Window, step: float = 0.02) -> FloatArray:
+    """Points of ``window`` to check, every ``step`` (m): on the vertical patch through its
+    centre that faces the robot base (where a camera beside the robot looks from), bottom-up
+    in columns from one side to the other."""
+    norm = math.hypot(*window.centre)
+    across = (-window.centre[1] / norm, window.centre[0] / norm) if norm else (0.0, 1.0)
+    lateral = np.arange(-window.half_width, window.half_width + 1e-9, step)
+    heights = np.arange(window.z_low, window.z_high + 1e-9, step)
+    return np.array([(window.centre[0] + a * across[0], window.centre[1] + a * across[1], z)
+                     for a in lateral for z in heights])
+
+
+def clear_samples(image: RGBDImage, points: FloatArray, clearance: float) -> BoolArray:
+    """Which ``points`` (robot frame) ``image`` sees clear: they lie in the image, and the
+    depth at their pixel reaches them - nothing nearer than ``clearance`` in front, such as a
+    leaf that could hide a truss hanging there. A pixel with no depth return saw free space."""
+    pose = image.camera_pose
+    camera = (points - pose[:3, 3]) @ pose[:3, :3]
+    k = image.intrinsics
+    ahead = camera[:, 2] > 0.0
+    z = np.where(ahead, camera[:, 2], 1.0)
+    u = np.round(k.fx * camera[:, 0] / z + k.cx).astype(int)
+    v = np.round(k.fy * camera[:, 1] / z + k.cy).astype(int)
+    seen = ahead & (u >= 0) & (u < k.width) & (v >= 0) & (v < k.height)
+    u, v = np.where(seen, u, 0), np.where(seen, v, 0)
+    depth = image.depth[v, u]
+    with np.errstate(invalid="ignore"):
+        nearer = np.isfinite(depth) & (depth > 0.0) & (depth < z - clearance)
+    clear: BoolArray = seen & ~nearer
+    return clear
 
 
 def _depth_edges(depth: FloatArray, jump: float) -> BoolArray:

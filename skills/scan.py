@@ -11,11 +11,14 @@ so that the whole region is seen with as few viewpoints as possible.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from skills.base import PlannedView, Skill, check_finite
+import numpy as np
+
+from skills.base import CameraRig, PlannedView, Skill, check_finite
 from skills.errors import SkillError
-from skills.types import Vec3
+from skills.perception import clear_samples, window_samples
+from skills.types import MoveResult, RGBDImage, SkillResult, Vec3, Window
 
 
 @dataclass(frozen=True)
@@ -36,6 +39,11 @@ class ScanConfig:
         bands: if given, the robot-frame height windows to cover instead of the whole
             ``[z_low, z_high]`` (each widened by ``margin``; windows that one viewpoint's band
             would bridge are covered together).
+        windows: where trusses known from an earlier visit may hang: each is checked to be
+            seen clear (:func:`skills.perception.clear_samples`), and one seen clear with no
+            tomato tracked in it is reported seen empty (``SkillResult.clear_windows``).
+        clearance: how much nearer than a window (m) the depth must be for it to count as
+            blocked (about a tomato's radius: the near side of a truss's tomatoes).
     """
 
     stem_axis: tuple[float, float]
@@ -47,6 +55,8 @@ class ScanConfig:
     margin: float = 0.04
     near_side: float = 0.10
     bands: tuple[tuple[float, float], ...] | None = None
+    windows: tuple[Window, ...] = ()
+    clearance: float = 0.04
 
 
 class ScanSkill(Skill[ScanConfig]):
@@ -81,6 +91,55 @@ class ScanSkill(Skill[ScanConfig]):
             target: Vec3 = (sx, sy, z)
             views.append(PlannedView(candidates=((position, target),), observes=(seen, half)))
         return views
+
+    def execute(self, rig: CameraRig) -> SkillResult:
+        """The scan, and which of the config's windows it saw empty: clear from some viewpoint,
+        and no tomato tracked in them."""
+        watch = _Watch(rig, self.config.windows, self.config.clearance)
+        result = super().execute(watch)
+        empty = tuple(w.name for w in self.config.windows
+                      if w.name in watch.clear and not any(_within(t, w) for t in result.tomatoes))
+        return replace(result, clear_windows=empty)
+
+
+class _Watch:
+    """A rig whose every captured image is checked for the parts of the windows it sees clear;
+    a window is seen clear when at most a tenth of it was not (seen only blocked, by a twig or
+    the edge of a leaf, or just out of view at an edge: a truss there behind so little would
+    still show tomatoes)."""
+
+    BLOCKED = 0.1
+
+    def __init__(self, rig: CameraRig, windows: tuple[Window, ...], clearance: float) -> None:
+        self.rig, self.windows, self.clearance = rig, windows, clearance
+        self.points = [window_samples(w) for w in windows]
+        self.clear_parts = [np.zeros(len(p), dtype=bool) for p in self.points]
+
+    def move_camera(self, position: Vec3, look_at: Vec3) -> MoveResult:
+        return self.rig.move_camera(position, look_at)
+
+    def capture(self) -> RGBDImage:
+        image = self.rig.capture()
+        for i, points in enumerate(self.points):
+            self.clear_parts[i] |= clear_samples(image, points, self.clearance)
+        return image
+
+    def fov(self) -> tuple[float, float]:
+        return self.rig.fov()
+
+    @property
+    def clear(self) -> set[str]:
+        """The windows seen clear."""
+        return {w.name for w, clear in zip(self.windows, self.clear_parts, strict=True)
+                if float((~clear).mean()) <= self.BLOCKED}
+
+
+def _within(tomato: Vec3, window: Window) -> bool:
+    """Whether a tomato centre lies in ``window``: within its heights, and no farther from its
+    centre than twice its half width (a tomato of a truss hanging there)."""
+    reach = 2 * window.half_width
+    return (window.z_low <= tomato[2] <= window.z_high
+            and math.dist(tomato[:2], window.centre) <= reach)
 
 
 def _merged(config: ScanConfig, band: float) -> list[tuple[float, float]]:

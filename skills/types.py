@@ -96,6 +96,24 @@ class Viewpoint:
 
 
 @dataclass(frozen=True)
+class Window:
+    """Where a truss may hang, for a scan to check that it sees there clear (robot frame, m).
+
+    Attributes:
+        name: how the caller names it (handed back in ``SkillResult.clear_windows``).
+        centre: (x, y) of the truss's last known position.
+        z_low, z_high: the heights its tomatoes may span.
+        half_width: how far to either side of ``centre`` (across the view) the check reaches.
+    """
+
+    name: str
+    centre: tuple[float, float]
+    z_low: float
+    z_high: float
+    half_width: float
+
+
+@dataclass(frozen=True)
 class TrussDetection:
     """A cluster of tracked tomatoes believed to be one truss.
 
@@ -131,6 +149,9 @@ class SkillResult:
         covered_bands: all contiguous observed height bands, sorted.
         tomatoes: all tomato tracks (centres) of this execution, clustered or not.
         images: the captured images, if the skill was asked to keep them.
+        clear_windows: the names of the windows a scan was asked to check (``ScanConfig``)
+            that some viewpoint saw clear (the depth at their pixels reaches them: nothing
+            nearer that could hide a truss) and in which no tomato was tracked: seen empty.
     """
 
     skill: str
@@ -141,6 +162,7 @@ class SkillResult:
     covered_bands: tuple[tuple[float, float], ...] = ()
     tomatoes: tuple[Vec3, ...] = ()
     images: tuple[RGBDImage, ...] = field(default=(), repr=False)
+    clear_windows: tuple[str, ...] = ()
 
     @property
     def reached_viewpoints(self) -> int:

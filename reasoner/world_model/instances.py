@@ -362,6 +362,13 @@ class Instances(Hypotheses, Measurements, Frames):
         view = self._view(plant)
         return [] if view is None else list(view.harvestable)
 
+    def known_positions(self, plant: str) -> dict[NamedNode, Vec3]:
+        """Where the current revision measured each truss it knows (plant frame, m); none
+        without a revision."""
+        current = self.current_revision(plant)
+        return {} if current is None else {t.iri: t.position
+                                           for t in self.known_trusses(current.iri)}
+
     def new_truss_slots(self, plant: str) -> list[NamedNode]:
         """The trusses a new truss of a revisited plant would be (not required: looked for by
         the region scan only); none without a revision."""

@@ -11,7 +11,7 @@ from skills.base import CameraRig
 from skills.errors import SkillError
 from skills.perception import TrussPerception
 from skills.scan import ScanConfig, ScanSkill
-from skills.types import Event, RGBDImage
+from skills.types import Event, RGBDImage, Window
 
 STEM = (0.95, 0.0)
 FOV = (math.radians(69.4), math.radians(55.0))   # the L515-like camera of the simulated rig
@@ -131,3 +131,38 @@ def test_the_images_are_kept_only_on_request(make_rig):
     kept = keeping.execute(make_rig())
     assert len(kept.images) == kept.reached_viewpoints > 0   # one image per viewpoint reached
     assert all(isinstance(i, RGBDImage) for i in kept.images)
+
+
+WINDOW = Window("t1", (0.87, 0.0), 0.50, 0.70, 0.03)
+
+
+def _scan_windows(rig, windows=(WINDOW,)):
+    skill = ScanSkill(TrussPerception())
+    skill.configure(ScanConfig(stem_axis=STEM, z_low=0.30, z_high=1.10, fov=rig.fov(),
+                               windows=windows))
+    return skill.execute(rig).clear_windows
+
+
+def test_a_window_seen_clear_with_no_tomato_in_it_is_reported_empty(make_rig):
+    assert _scan_windows(make_rig()) == ("t1",)
+
+
+def test_a_window_behind_a_leaf_is_not_seen_clear(make_rig, make_sphere):
+    # a green plate-like blob 10 cm in front of the window hides whatever hangs there
+    leaf = make_sphere((0.77, 0.0, 0.60), 0.12, color=(40, 140, 40))
+    assert _scan_windows(make_rig(spheres=[leaf])) == ()
+
+
+def test_a_window_with_a_truss_in_it_is_not_empty(make_rig, make_truss):
+    assert _scan_windows(make_rig(spheres=make_truss((0.87, 0.0, 0.60)))) == ()
+
+
+def test_a_window_no_viewpoint_saw_is_not_seen_clear(make_rig):
+    below = Window("t0", (0.87, 0.0), 0.00, 0.15, 0.03)
+    assert _scan_windows(make_rig(), (below, WINDOW)) == ("t1",)
+
+
+
+def test_a_truss_above_a_window_leaves_it_empty(make_rig, make_truss):
+    # the neighbour above, where it hangs, is no tomato in the window
+    assert _scan_windows(make_rig(spheres=make_truss((0.87, 0.0, 0.86)))) == ("t1",)
