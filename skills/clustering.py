@@ -58,9 +58,29 @@ def split_merged(
     return min(cuts, key=excess)
 
 
+def join_fragments(
+    clusters: list[npt.NDArray[np.float64]], fewest: int, most: int, reach: float,
+) -> list[npt.NDArray[np.float64]]:
+    """Join clusters of fewer than ``fewest`` tomatoes, each a part of a truss, into one when
+    they lie within ``reach`` (m, tomato to tomato) of each other and together carry no more
+    than ``most``: a leaf across a truss hides its middle and leaves two fragments that single
+    linkage keeps apart. The nearest pair is joined first, and again, until none is left."""
+    out = list(clusters)
+    while True:
+        pairs = [(float(np.min(np.linalg.norm(a[:, None] - b[None], axis=2))), i, j)
+                 for i, a in enumerate(out) for j, b in enumerate(out) if i < j
+                 and len(a) < fewest and len(b) < fewest and len(a) + len(b) <= most]
+        near = [p for p in pairs if p[0] <= reach]
+        if not near:
+            return out
+        _, i, j = min(near)
+        out = [c for k, c in enumerate(out) if k not in (i, j)] + [np.vstack([out[i], out[j]])]
+
+
 def cluster_trusses(
     tomatoes: list[Vec3], *, distance: float, min_tomatoes: int = 2,
     method: str = "single", split_above: int | None = None, typical: float | None = None,
+    fragments: tuple[int, int] | None = None,
 ) -> list[TrussDetection]:
     """Truss detections from tomato centres (robot frame), lowest truss first.
 
@@ -72,6 +92,9 @@ def cluster_trusses(
         method: scipy linkage method ("single", "average", ...).
         split_above: a cluster with more tomatoes than this is split (None: never).
         typical: tomatoes of a typical truss, for the number of parts (default split_above).
+        fragments: the fewest and most tomatoes a truss carries, to join the fragments of a
+            truss seen in parts (within two linkage distances: one tomato hidden between them;
+            None: never).
     """
     points = np.asarray(tomatoes, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0:
@@ -80,9 +103,11 @@ def cluster_trusses(
         labels = np.array([1])
     else:
         labels = fcluster(linkage(points, method=method), t=distance, criterion="distance")
+    clusters = [points[labels == label] for label in np.unique(labels)]
+    if fragments is not None:
+        clusters = join_fragments(clusters, *fragments, reach=2 * distance)
     detections = []
-    for label in np.unique(labels):
-        members = points[labels == label]
+    for members in clusters:
         parts = [members] if split_above is None else split_merged(
             members, split_above, typical or float(split_above))
         detections += [_detection(part) for part in parts if len(part) >= min_tomatoes]

@@ -128,3 +128,15 @@ def test_a_look_knows_the_tomatoes_of_the_detections_matched_to_other_trusses() 
     assert rig.elsewhere(request) == ()
     assert rig.elsewhere(dataclasses.replace(request, others=(above.position,))) == \
         above.tomato_positions
+
+
+def test_a_look_joins_the_fragments_of_a_truss_a_scan_does_not() -> None:
+    # fragments: the model's 6-10 tomatoes per truss; a scan sees whole trusses side by side
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    skills = {s.capability: s for s in wm.skills()}
+    rig = RigSkills(_OutOfReach())
+    look = look_request(wm, plant, skills["TargetedLook"], wm.trusses(plant)[1].iri, (0.50, 0.70))
+    assert rig.perception(look).fragments == (6, 10)
+    assert rig.perception(scan_request(wm, plant, skills["RegionScan"])).fragments is None

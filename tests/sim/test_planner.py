@@ -117,8 +117,9 @@ def test_without_disputed_detections_the_same_episode_ends_undetermined(
 @pytest.mark.parametrize(
     ("scenario", "episode", "planner"),
     [("situation_2_1", 5, "infogain"), ("situation_3_3", 18, "infogain"),
-     ("situation_5_1", 12, "paper")],
-    ids=["stacked-trusses-cut-by-counts", "other-truss-tomatoes-known", "outlier-is-no-other-truss"])
+     ("situation_5_1", 12, "paper"), ("situation_5_1", 12, "infogain")],
+    ids=["stacked-trusses-cut-by-counts", "other-truss-tomatoes-known", "outlier-is-no-other-truss",
+         "fragments-around-a-leaf-joined"])
 def test_a_look_does_not_take_the_next_truss_s_tomatoes(
     scenario: str, episode: int, planner: str,
 ) -> None:
@@ -128,7 +129,8 @@ def test_a_look_does_not_take_the_next_truss_s_tomatoes(
     # truss 2 saw truss 3's lowest tomatoes with it (7 cm off); those the scan saw on truss 3,
     # which the look's hypothesis matches, are truss 3's now. 5.1 episode 12: a look at truss 2
     # sees again 3 of its tomatoes that an earlier look found below its range; the hypothesis
-    # leaves that cluster out, so they are no other truss's and still count
+    # leaves that cluster out, so they are no other truss's and still count; and from one side
+    # truss 2 shows 3 tomatoes below the leaf across it and 2 above, one truss (5 cm low alone)
     report = run_episode(scenario, episode, width=WIDTH, planner=planner)
     assert report["status"] == "done"
     assert _localised(report, scenario, episode)

@@ -121,3 +121,24 @@ def test_an_observation_of_a_known_tomato_starts_no_track():
     tracker.update([Seen((1.0, 0.0, 0.66)), Seen((1.01, 0.0, 0.5))])
     tracks = tracker.tracks()
     assert [(round(t.position[2], 2), t.hits) for t in tracks] == [(0.5, 2), (0.66, 1)]
+
+
+# the 5 tomatoes of truss 2 (10 tomatoes, centre at z 0.609) that a look from one side sees
+# around the leaf across it, situation 5.1 episode 12: 3 below, 2 above, 8.9 cm apart
+_AROUND_A_LEAF = [(0.8025, -0.0335, 0.5211), (0.831, -0.011, 0.5566), (0.8376, -0.0277, 0.6018),
+                  (0.899, -0.0219, 0.6654), (0.8844, 0.0365, 0.6786)]
+
+
+def test_the_fragments_of_a_truss_seen_in_parts_are_one_truss() -> None:
+    apart = cluster_trusses(_AROUND_A_LEAF, distance=0.085)
+    assert [d.n_tomatoes for d in apart] == [3, 2]
+    (joined,) = cluster_trusses(_AROUND_A_LEAF, distance=0.085, fragments=(6, 10))
+    assert joined.n_tomatoes == 5 and abs(joined.position[2] - 0.609) < 0.01
+
+
+def test_fragments_are_not_joined_beyond_a_truss_or_beyond_reach() -> None:
+    # a part of as many tomatoes as a truss carries is a truss of its own; two parts that
+    # together carry more than a truss are two; parts farther apart than two spacings are two
+    assert len(cluster_trusses(_AROUND_A_LEAF, distance=0.085, fragments=(3, 10))) == 2
+    assert len(cluster_trusses(_AROUND_A_LEAF, distance=0.085, fragments=(6, 4))) == 2
+    assert len(cluster_trusses(_AROUND_A_LEAF, distance=0.04, fragments=(6, 10))) > 1
