@@ -93,12 +93,18 @@ class ScanSkill(Skill[ScanConfig]):
         return views
 
     def execute(self, rig: CameraRig) -> SkillResult:
-        """The scan, and which of the config's windows it saw empty: clear from some viewpoint,
-        and no tomato tracked in them."""
+        """The scan, and which of the config's windows it saw empty: clear, with no truss
+        detected and no loose tomato tracked in them."""
         watch = _Watch(rig, self.config.windows, self.config.clearance)
         result = super().execute(watch)
+        clear = watch.clear
+        # what may be a truss there: a detection, or a tomato no detection took (a fragment);
+        # the tomatoes of a neighbour's detection may hang into the window and are not
+        clustered = {t for d in result.detections for t in d.tomato_positions}
+        seen = [d.position for d in result.detections]
+        seen += [t for t in result.tomatoes if t not in clustered]
         empty = tuple(w.name for w in self.config.windows
-                      if w.name in watch.clear and not any(_within(t, w) for t in result.tomatoes))
+                      if w.name in clear and not any(_within(p, w) for p in seen))
         return replace(result, clear_windows=empty)
 
 
@@ -134,12 +140,11 @@ class _Watch:
                 if float((~clear).mean()) <= self.BLOCKED}
 
 
-def _within(tomato: Vec3, window: Window) -> bool:
-    """Whether a tomato centre lies in ``window``: within its heights, and no farther from its
-    centre than twice its half width (a tomato of a truss hanging there)."""
-    reach = 2 * window.half_width
-    return (window.z_low <= tomato[2] <= window.z_high
-            and math.dist(tomato[:2], window.centre) <= reach)
+def _within(point: Vec3, window: Window) -> bool:
+    """Whether a truss or tomato centre lies in ``window``: within its heights, and no farther
+    from its centre than twice its half width."""
+    return (window.z_low <= point[2] <= window.z_high
+            and math.dist(point[:2], window.centre) <= 2 * window.half_width)
 
 
 def _merged(config: ScanConfig, band: float) -> list[tuple[float, float]]:

@@ -166,3 +166,15 @@ def test_a_window_no_viewpoint_saw_is_not_seen_clear(make_rig):
 def test_a_truss_above_a_window_leaves_it_empty(make_rig, make_truss):
     # the neighbour above, where it hangs, is no tomato in the window
     assert _scan_windows(make_rig(spheres=make_truss((0.87, 0.0, 0.86)))) == ("t1",)
+
+
+def test_a_neighbours_tomatoes_hanging_into_a_window_leave_it_empty(make_rig, make_truss):
+    # the truss above is detected there, its lowest tomato at the window's top
+    truss = make_truss((0.87, 0.0, 0.75))
+    assert min(s.center[2] for s in truss) <= WINDOW.z_high
+    assert _scan_windows(make_rig(spheres=truss)) == ("t1",)
+
+
+def test_a_loose_tomato_in_a_window_may_be_a_truss_seen_in_part(make_rig, make_sphere):
+    # one tomato is no detection, but may be all a leaf left of a truss: not empty
+    assert _scan_windows(make_rig(spheres=[make_sphere((0.86, 0.0, 0.60), 0.025)])) == ()
