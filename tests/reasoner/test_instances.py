@@ -221,3 +221,19 @@ def test_revise_refuses_a_conclusion_that_breaks_the_model_and_writes_nothing(
     with pytest.raises(ValidationError, match="revision of plant 'three_truss' refused"):
         memory_wm.revise(PLANT, task)
     assert memory_wm.quad_count() == before and memory_wm.revisions(PLANT) == []
+
+
+def test_a_revisit_s_scan_checks_each_known_truss_where_it_hung_for_free_space(
+        memory_wm: WorldModel) -> None:
+    (scan,) = [s for s in memory_wm.skills() if s.capability == "RegionScan"]
+    assert scan_request(memory_wm, PLANT, scan).clear == ()   # a first visit: nothing known
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    memory_wm.visit_time = FIRST + dt.timedelta(days=3)
+    clear = scan_request(memory_wm, PLANT, scan, windows=True).clear
+    # the known trusses (not the slot): where they hung, over their windows, a tomato radius
+    # (35 mm) beyond; the seen-empty region is the window of truss centres itself
+    assert [(w.name, round(w.centre[0], 2), round(w.z_low, 3), round(w.z_high, 3), heights)
+            for w, heights in clear] == [
+        (_truss("truss1"), 0.87, 0.2, 0.43, pytest.approx((0.235, 0.395))),
+        (_truss("truss2"), 0.87, 0.42, 0.65, pytest.approx((0.455, 0.615))),
+        (_truss("truss3"), 0.87, 0.64, 0.87, pytest.approx((0.675, 0.835)))]
