@@ -149,9 +149,11 @@ class RigSkills:
     def perception(self, request: SkillRequest) -> TrussPerception:
         """Perception configured from the plant model: tomatoes of the model's size (a blob
         within 30 % of its radius range), joined into one truss when closer than its tomato
-        spacing; a cluster clearly beyond the tomatoes a truss carries is split; and, for a scan
-        over the model's truss windows or a look from the viewpoints the information-gain planner
-        chose, one of fewer than half the fewest it carries is left out."""
+        spacing; a cluster clearly beyond the tomatoes a truss carries is split, and clusters of
+        fewer near each other that together carry no more are joined (a truss a leaf cuts in
+        parts); and, for a scan over the model's truss windows or a look from the viewpoints the
+        information-gain planner chose, one of fewer than half the fewest it carries is left
+        out."""
         shape = request.shape
         options: dict[str, Any] = {}
         if shape.tomato_radius is not None:
@@ -162,15 +164,13 @@ class RigSkills:
             options["cluster_distance"] = shape.tomato_spacing
         if shape.tomatoes is not None and self.split_merged:
             fewest, most = shape.tomatoes
-            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2}
+            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2,
+                        "fragments": shape.tomatoes}
         if shape.tomatoes is not None and (request.bands is not None or request.views is not None):
             # the knowledge-driven scan, or a look from the viewpoints the information-gain
             # planner chose: a cluster of fewer than half the tomatoes a truss carries is a
             # fragment (at the edge of a view, or of a truss seen in part), not a truss to match
             options["min_tomatoes"] = max(2, math.ceil(shape.tomatoes[0] / 2))
-        if shape.tomatoes is not None and request.target is not None:
-            # a targeted look at a truss a leaf may cut in parts: its fragments are one truss
-            options["fragments"] = shape.tomatoes
         return TrussPerception(**options)
 
     def scan_config(self, request: SkillRequest) -> ScanConfig:

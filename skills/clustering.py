@@ -13,7 +13,9 @@ parts still carries more than ``split_above``, that part is not one truss, and W
 beyond: two trusses hanging one above the other, the upper one's lowest tomatoes near the lower
 one's top, are cut through their middle by average linkage (5 and 13 tomatoes) where Ward's cuts
 them between (10 and 8). A part with fewer tomatoes than a truss carries tells nothing: it may be
-a truss a leaf hides in part.
+a truss a leaf hides in part. The other way round, a leaf across the middle of a truss leaves two
+clusters of fewer tomatoes than a truss carries, a tomato's gap apart: together they are one
+truss if they carry no more than a truss does (``fragments``).
 """
 
 from __future__ import annotations
@@ -58,6 +60,13 @@ def split_merged(
     return min(cuts, key=excess)
 
 
+FRAGMENT_REACH = 1.5
+"""How far apart (in linkage distances, tomato to tomato) the fragments of one truss may lie: the
+gap a leaf leaves is narrower than a tomato more. Measured on the simulated plants at the shipped
+spacing of 8.5 cm: a truss's fragments on either side of a leaf lie 8.9-9.2 cm apart, the
+fragments of two neighbouring trusses (one above the other, or on alternating sides) 14-15 cm."""
+
+
 def join_fragments(
     clusters: list[npt.NDArray[np.float64]], fewest: int, most: int, reach: float,
 ) -> list[npt.NDArray[np.float64]]:
@@ -93,8 +102,8 @@ def cluster_trusses(
         split_above: a cluster with more tomatoes than this is split (None: never).
         typical: tomatoes of a typical truss, for the number of parts (default split_above).
         fragments: the fewest and most tomatoes a truss carries, to join the fragments of a
-            truss seen in parts (within two linkage distances: one tomato hidden between them;
-            None: never).
+            truss seen in parts, within one and a half linkage distances of each other (None:
+            never).
     """
     points = np.asarray(tomatoes, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0:
@@ -105,7 +114,7 @@ def cluster_trusses(
         labels = fcluster(linkage(points, method=method), t=distance, criterion="distance")
     clusters = [points[labels == label] for label in np.unique(labels)]
     if fragments is not None:
-        clusters = join_fragments(clusters, *fragments, reach=2 * distance)
+        clusters = join_fragments(clusters, *fragments, reach=FRAGMENT_REACH * distance)
     detections = []
     for members in clusters:
         parts = [members] if split_above is None else split_merged(

@@ -130,13 +130,15 @@ def test_a_look_knows_the_tomatoes_of_the_detections_matched_to_other_trusses() 
         above.tomato_positions
 
 
-def test_a_look_joins_the_fragments_of_a_truss_a_scan_does_not() -> None:
-    # fragments: the model's 6-10 tomatoes per truss; a scan sees whole trusses side by side
+def test_the_perception_joins_the_fragments_of_a_truss_unless_design_time() -> None:
+    # fragments: the model's 6-10 tomatoes per truss, for a scan and a look alike; the
+    # design-time perception (the paper's) neither splits nor joins
     wm = WorldModel()
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
     skills = {s.capability: s for s in wm.skills()}
-    rig = RigSkills(_OutOfReach())
     look = look_request(wm, plant, skills["TargetedLook"], wm.trusses(plant)[1].iri, (0.50, 0.70))
-    assert rig.perception(look).fragments == (6, 10)
-    assert rig.perception(scan_request(wm, plant, skills["RegionScan"])).fragments is None
+    scan = scan_request(wm, plant, skills["RegionScan"])
+    assert RigSkills(_OutOfReach()).perception(look).fragments == (6, 10)
+    assert RigSkills(_OutOfReach()).perception(scan).fragments == (6, 10)
+    assert RigSkills(_OutOfReach(), split_merged=False).perception(scan).fragments is None

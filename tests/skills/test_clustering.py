@@ -141,4 +141,5 @@ def test_fragments_are_not_joined_beyond_a_truss_or_beyond_reach() -> None:
     # together carry more than a truss are two; parts farther apart than two spacings are two
     assert len(cluster_trusses(_AROUND_A_LEAF, distance=0.085, fragments=(3, 10))) == 2
     assert len(cluster_trusses(_AROUND_A_LEAF, distance=0.085, fragments=(6, 4))) == 2
-    assert len(cluster_trusses(_AROUND_A_LEAF, distance=0.04, fragments=(6, 10))) > 1
+    higher = _AROUND_A_LEAF[:3] + [(x, y, z + 0.06) for x, y, z in _AROUND_A_LEAF[3:]]
+    assert len(cluster_trusses(higher, distance=0.085, fragments=(6, 10))) == 2   # 13.8 cm apart
