@@ -149,23 +149,21 @@ class RigSkills:
     def perception(self, request: SkillRequest) -> TrussPerception:
         """Perception configured from the plant model: tomatoes of the model's size (a blob
         within 30 % of its radius range), joined into one truss when closer than its tomato
-        spacing; a cluster clearly beyond the tomatoes a truss carries is split, and clusters of
-        fewer near each other that together carry no more are joined (a truss a leaf cuts in
-        parts); and, for a scan over the model's truss windows or a look from the viewpoints the
-        information-gain planner chose, one of fewer than half the fewest it carries is left
-        out."""
+        spacing; a cluster clearly beyond the tomatoes a truss carries is split; and, for a scan
+        over the model's truss windows or a look from the viewpoints the information-gain planner
+        chose, one of fewer than half the fewest it carries is left out."""
         shape = request.shape
         options: dict[str, Any] = {}
         if shape.tomato_radius is not None:
             low, high = shape.tomato_radius
             options["detector"] = TomatoDetector(DetectorConfig(
                 radius_range=(0.7 * low, high / 0.7), typical_radius=(low + high) / 2))
+            options["known_gate"] = 2 * low
         if shape.tomato_spacing is not None:
             options["cluster_distance"] = shape.tomato_spacing
         if shape.tomatoes is not None and self.split_merged:
             fewest, most = shape.tomatoes
-            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2,
-                        "fragments": shape.tomatoes}
+            options |= {"split_above": most + shape.tomato_tolerance, "typical": (fewest + most) / 2}
         if shape.tomatoes is not None and (request.bands is not None or request.views is not None):
             # the knowledge-driven scan, or a look from the viewpoints the information-gain
             # planner chose: a cluster of fewer than half the tomatoes a truss carries is a
@@ -249,8 +247,8 @@ class RigSkills:
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
         """Skill B around the requested predicted truss position. The tomatoes of the earlier
         executions' detections that the look's hypothesis matches to other trusses
-        (``request.others``) are known to its tracker: seen again at the edge of its views they
-        are not counted with the truss it looks for (a look from one side at a truss sees the
+        (``request.others``) are known to its perception: seen again at the edge of its views
+        they are not counted with the truss it looks for (a look from one side at a truss sees the
         next one's lowest or highest tomatoes, which single linkage would join to it)."""
         config = self.look_config(request)
         perception = dataclasses.replace(self.perception(request), known=self.elsewhere(request))

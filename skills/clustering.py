@@ -13,14 +13,18 @@ parts still carries more than ``split_above``, that part is not one truss, and W
 beyond: two trusses hanging one above the other, the upper one's lowest tomatoes near the lower
 one's top, are cut through their middle by average linkage (5 and 13 tomatoes) where Ward's cuts
 them between (10 and 8). A part with fewer tomatoes than a truss carries tells nothing: it may be
-a truss a leaf hides in part. The other way round, a leaf across the middle of a truss leaves two
-clusters of fewer tomatoes than a truss carries, a tomato's gap apart: together they are one
-truss if they carry no more than a truss does (``fragments``).
+a truss a leaf hides in part.
+
+Tomatoes known to be another truss's (``known``: an earlier execution saw them on a truss the
+world model has matched) are clustered with the others, so that a merged cluster is cut with all
+its tomatoes, and left out of the detections after: a look at one truss that sees the edge of the
+next one does not count the neighbour's tomatoes among those of the truss it looks for.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -60,36 +64,15 @@ def split_merged(
     return min(cuts, key=excess)
 
 
-FRAGMENT_REACH = 1.5
-"""How far apart (in linkage distances, tomato to tomato) the fragments of one truss may lie: the
-gap a leaf leaves is narrower than a tomato more. Measured on the simulated plants at the shipped
-spacing of 8.5 cm: a truss's fragments on either side of a leaf lie 8.9-9.2 cm apart, the
-fragments of two neighbouring trusses (one above the other, or on alternating sides) 14-15 cm."""
-
-
-def join_fragments(
-    clusters: list[npt.NDArray[np.float64]], fewest: int, most: int, reach: float,
-) -> list[npt.NDArray[np.float64]]:
-    """Join clusters of fewer than ``fewest`` tomatoes, each a part of a truss, into one when
-    they lie within ``reach`` (m, tomato to tomato) of each other and together carry no more
-    than ``most``: a leaf across a truss hides its middle and leaves two fragments that single
-    linkage keeps apart. The nearest pair is joined first, and again, until none is left."""
-    out = list(clusters)
-    while True:
-        pairs = [(float(np.min(np.linalg.norm(a[:, None] - b[None], axis=2))), i, j)
-                 for i, a in enumerate(out) for j, b in enumerate(out) if i < j
-                 and len(a) < fewest and len(b) < fewest and len(a) + len(b) <= most]
-        near = [p for p in pairs if p[0] <= reach]
-        if not near:
-            return out
-        _, i, j = min(near)
-        out = [c for k, c in enumerate(out) if k not in (i, j)] + [np.vstack([out[i], out[j]])]
+def _near(tomato: npt.NDArray[np.float64], others: npt.NDArray[np.float64], gate: float) -> bool:
+    """True if ``tomato`` is within ``gate`` of one of ``others``."""
+    return len(others) > 0 and bool(np.linalg.norm(others - tomato, axis=1).min() <= gate)
 
 
 def cluster_trusses(
     tomatoes: list[Vec3], *, distance: float, min_tomatoes: int = 2,
     method: str = "single", split_above: int | None = None, typical: float | None = None,
-    fragments: tuple[int, int] | None = None,
+    known: Sequence[Vec3] = (), gate: float = 0.03,
 ) -> list[TrussDetection]:
     """Truss detections from tomato centres (robot frame), lowest truss first.
 
@@ -101,9 +84,8 @@ def cluster_trusses(
         method: scipy linkage method ("single", "average", ...).
         split_above: a cluster with more tomatoes than this is split (None: never).
         typical: tomatoes of a typical truss, for the number of parts (default split_above).
-        fragments: the fewest and most tomatoes a truss carries, to join the fragments of a
-            truss seen in parts, within one and a half linkage distances of each other (None:
-            never).
+        known: tomatoes (centres) that are another truss's: one within ``gate`` (m) of a
+            tomato is that tomato, left out of the detections once clustered.
     """
     points = np.asarray(tomatoes, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0:
@@ -112,12 +94,12 @@ def cluster_trusses(
         labels = np.array([1])
     else:
         labels = fcluster(linkage(points, method=method), t=distance, criterion="distance")
-    clusters = [points[labels == label] for label in np.unique(labels)]
-    if fragments is not None:
-        clusters = join_fragments(clusters, *fragments, reach=FRAGMENT_REACH * distance)
+    theirs = np.asarray(known, dtype=np.float64).reshape(-1, 3)
     detections = []
-    for members in clusters:
+    for label in np.unique(labels):
+        members = points[labels == label]
         parts = [members] if split_above is None else split_merged(
             members, split_above, typical or float(split_above))
-        detections += [_detection(part) for part in parts if len(part) >= min_tomatoes]
+        own = [part[[not _near(t, theirs, gate) for t in part]] for part in parts]
+        detections += [_detection(part) for part in own if len(part) >= min_tomatoes]
     return sorted(detections, key=lambda d: d.position[2])

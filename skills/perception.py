@@ -148,9 +148,10 @@ class TrussPerception:
         split_above: a cluster of more tomatoes is two trusses merged and is split (configured
             from the world model's tomatoes per truss; None: never split).
         typical: tomatoes of a typical truss, for how many parts a merged cluster has.
-        known: tomatoes an earlier execution saw on other trusses (the tracker's ``known``).
-        fragments: fewest and most tomatoes a truss carries, to join the fragments of one seen
-            in parts (None: never).
+        known: tomatoes an earlier execution saw on other trusses: tracked and clustered, but
+            left out of the trusses (``cluster_trusses``'s ``known``).
+        known_gate: a track this near a known tomato is that tomato (two tomatoes never come
+            closer than the smallest one's diameter).
     """
 
     detector: TomatoDetector = field(default_factory=TomatoDetector)
@@ -160,15 +161,15 @@ class TrussPerception:
     split_above: int | None = None
     typical: float | None = None
     known: tuple[Vec3, ...] = ()
-    fragments: tuple[int, int] | None = None
+    known_gate: float = 0.04
     _tracker: TomatoTracker = field(init=False)
 
     def __post_init__(self) -> None:
-        self._tracker = TomatoTracker(self.track_gate, self.known)
+        self._tracker = TomatoTracker(self.track_gate)
 
     def reset(self) -> None:
         """Forget all tracks (a new skill execution starts)."""
-        self._tracker = TomatoTracker(self.track_gate, self.known)
+        self._tracker = TomatoTracker(self.track_gate)
 
     def add_image(self, image: RGBDImage) -> None:
         """Detect the tomatoes in ``image`` and merge them into the tracks."""
@@ -182,7 +183,8 @@ class TrussPerception:
         """The tracks clustered into truss detections."""
         return cluster_trusses(self.tomatoes(), distance=self.cluster_distance,
                                min_tomatoes=self.min_tomatoes, split_above=self.split_above,
-                               typical=self.typical, fragments=self.fragments)
+                               typical=self.typical, known=self.known,
+                               gate=self.known_gate)
 
 
 def window_samples(window: Window, step: float = 0.02) -> FloatArray:

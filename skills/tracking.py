@@ -3,11 +3,6 @@
 Each viewpoint sees some tomatoes again; an observation within the gate of an existing track is
 the same tomato and refines its position (running mean), anything else starts a new track. The
 association is greedy, nearest first, and at most one observation of an image joins a track.
-
-A tracker may start knowing tomatoes that are not its own (``known``: those an earlier skill
-execution saw on other trusses). An observation within the gate of one of them is that tomato
-seen again and starts no track: a look at one truss that sees the edge of the next one does not
-count the neighbour's tomatoes it has already seen among the trusses it looks for.
 """
 
 from __future__ import annotations
@@ -50,20 +45,16 @@ class TomatoTracker:
 
     Args:
         gate: observations closer than this (m) to a track are that tomato.
-        known: tomatoes (centres) that are someone else's: an observation closer than ``gate``
-            to one of them joins no track and starts none.
     """
 
-    def __init__(self, gate: float = 0.03, known: Sequence[Vec3] = ()) -> None:
+    def __init__(self, gate: float = 0.03) -> None:
         self.gate = gate
-        self._known = np.asarray(known, dtype=np.float64).reshape(-1, 3)
         self._sums: list[npt.NDArray[np.float64]] = []
         self._radii: list[float] = []
         self._hits: list[int] = []
 
     def update(self, observations: Sequence[Observed]) -> None:
         """Add the observations of one image."""
-        observations = [o for o in observations if not self._is_known(o.position)]
         points = [np.asarray(o.position, dtype=np.float64) for o in observations]
         radii = [float(o.radius) for o in observations]
         means = [s / h for s, h in zip(self._sums, self._hits, strict=True)]
@@ -89,13 +80,6 @@ class TomatoTracker:
                 self._sums.append(point.copy())
                 self._radii.append(radii[i])
                 self._hits.append(1)
-
-    def _is_known(self, position: Vec3) -> bool:
-        """True if ``position`` is within the gate of a known tomato (someone else's)."""
-        if len(self._known) == 0:
-            return False
-        distances = np.linalg.norm(self._known - np.asarray(position, dtype=np.float64), axis=1)
-        return bool(distances.min() <= self.gate)
 
     def tracks(self) -> list[Track]:
         """The current tracks, in creation order."""

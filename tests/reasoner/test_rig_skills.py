@@ -130,15 +130,10 @@ def test_a_look_knows_the_tomatoes_of_the_detections_matched_to_other_trusses() 
         above.tomato_positions
 
 
-def test_the_perception_joins_the_fragments_of_a_truss_unless_design_time() -> None:
-    # fragments: the model's 6-10 tomatoes per truss, for a scan and a look alike; the
-    # design-time perception (the paper's) neither splits nor joins
+def test_a_tomato_is_known_as_another_truss_s_within_the_smallest_tomato_s_diameter() -> None:
     wm = WorldModel()
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
-    skills = {s.capability: s for s in wm.skills()}
-    look = look_request(wm, plant, skills["TargetedLook"], wm.trusses(plant)[1].iri, (0.50, 0.70))
-    scan = scan_request(wm, plant, skills["RegionScan"])
-    assert RigSkills(_OutOfReach()).perception(look).fragments == (6, 10)
-    assert RigSkills(_OutOfReach()).perception(scan).fragments == (6, 10)
-    assert RigSkills(_OutOfReach(), split_merged=False).perception(scan).fragments is None
+    look = look_request(wm, plant, {s.capability: s for s in wm.skills()}["TargetedLook"],
+                        wm.trusses(plant)[1].iri, (0.50, 0.70))
+    assert RigSkills(_OutOfReach()).perception(look).known_gate == pytest.approx(0.04)

@@ -117,10 +117,9 @@ def test_without_disputed_detections_the_same_episode_ends_undetermined(
 @pytest.mark.parametrize(
     ("scenario", "episode", "planner"),
     [("situation_2_1", 5, "infogain"), ("situation_3_3", 18, "infogain"),
-     ("situation_5_1", 12, "paper"), ("situation_5_1", 12, "infogain"),
-     ("situation_4", 19, "infogain"), ("situation_5_3", 9, "paper")],
+     ("situation_5_1", 12, "paper"), ("situation_4", 19, "infogain")],
     ids=["stacked-trusses-cut-by-counts", "other-truss-tomatoes-known", "outlier-is-no-other-truss",
-         "fragments-around-a-leaf-joined", "scan-joins-fragments", "two-trusses-fragments-apart"])
+         "known-tomatoes-cut-with-the-rest"])
 def test_each_truss_is_measured_from_its_own_tomatoes(
     scenario: str, episode: int, planner: str,
 ) -> None:
@@ -130,12 +129,10 @@ def test_each_truss_is_measured_from_its_own_tomatoes(
     # truss 2 saw truss 3's lowest tomatoes with it (7 cm off); those the scan saw on truss 3,
     # which the look's hypothesis matches, are truss 3's now. 5.1 episode 12: a look at truss 2
     # sees again 3 of its tomatoes that an earlier look found below its range; the hypothesis
-    # leaves that cluster out, so they are no other truss's and still count; and from one side
-    # truss 2 shows 3 tomatoes below the leaf across it and 2 above, one truss (5 cm low alone)
-    # 4 episode 19: the scan sees truss 1 as 4 tomatoes below a leaf and 3 above; apart, the
-    # upper 3 (left out of the matching, so no other truss's) joined the look at truss 2 (5.5 cm)
-    # 5.3 episode 9: the scan sees parts of trusses 3 and 4, on either side of the stem, 14 cm
-    # apart: two trusses, not one
+    # leaves that cluster out, so they are no other truss's and still count. 4 episode 19: the
+    # look at truss 2 sees 3 tomatoes of truss 1 (a cluster the matching leaves out) and 3 of
+    # truss 3 with it; truss 3's left out before clustering, the other 11 stayed one cluster
+    # (5.5 cm off); clustered with them, the 14 are cut, and truss 3's left out after
     report = run_episode(scenario, episode, width=WIDTH, planner=planner)
     assert report["status"] == "done"
     assert _localised(report, scenario, episode)

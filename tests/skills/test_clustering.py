@@ -113,33 +113,23 @@ def test_a_cut_with_a_part_smaller_than_a_truss_stays_average_linkage_s() -> Non
         tomatoes, distance=0.085, split_above=12, typical=8)] == [5, 11]
 
 
-def test_an_observation_of_a_known_tomato_starts_no_track():
-    # a tomato an earlier execution saw on another truss, seen again within the gate, is that
-    # tomato: it joins no track of this execution; one beyond the gate is a new tomato
-    tracker = TomatoTracker(gate=0.03, known=[(1.0, 0.0, 0.7)])
-    tracker.update([Seen((1.02, 0.0, 0.7)), Seen((1.0, 0.0, 0.5))])
-    tracker.update([Seen((1.0, 0.0, 0.66)), Seen((1.01, 0.0, 0.5))])
-    tracks = tracker.tracks()
-    assert [(round(t.position[2], 2), t.hits) for t in tracks] == [(0.5, 2), (0.66, 1)]
+def test_known_tomatoes_are_clustered_with_the_rest_and_left_out_after() -> None:
+    # 6 of truss 3's tomatoes were seen before on truss 3: left out first, the other 12 would
+    # be one cluster (12: no more than a truss may show), truss 2 with 2 of truss 3 at 0.697 m;
+    # clustered with them, the 18 are cut between the trusses and truss 2 stands alone
+    known = _STACKED[11:17]
+    rest = [p for p in _STACKED if p not in known]
+    assert [d.n_tomatoes for d in cluster_trusses(
+        rest, distance=0.085, split_above=12, typical=8, min_tomatoes=3)] == [12]
+    (truss2,) = cluster_trusses(_STACKED, distance=0.085, split_above=12, typical=8,
+                                min_tomatoes=3, known=known, gate=0.04)
+    assert truss2.n_tomatoes == 10 and abs(truss2.position[2] - 0.668) < 0.01
 
 
-# the 5 tomatoes of truss 2 (10 tomatoes, centre at z 0.609) that a look from one side sees
-# around the leaf across it, situation 5.1 episode 12: 3 below, 2 above, 8.9 cm apart
-_AROUND_A_LEAF = [(0.8025, -0.0335, 0.5211), (0.831, -0.011, 0.5566), (0.8376, -0.0277, 0.6018),
-                  (0.899, -0.0219, 0.6654), (0.8844, 0.0365, 0.6786)]
-
-
-def test_the_fragments_of_a_truss_seen_in_parts_are_one_truss() -> None:
-    apart = cluster_trusses(_AROUND_A_LEAF, distance=0.085)
-    assert [d.n_tomatoes for d in apart] == [3, 2]
-    (joined,) = cluster_trusses(_AROUND_A_LEAF, distance=0.085, fragments=(6, 10))
-    assert joined.n_tomatoes == 5 and abs(joined.position[2] - 0.609) < 0.01
-
-
-def test_fragments_are_not_joined_beyond_a_truss_or_beyond_reach() -> None:
-    # a part of as many tomatoes as a truss carries is a truss of its own; two parts that
-    # together carry more than a truss are two; parts farther apart than two spacings are two
-    assert len(cluster_trusses(_AROUND_A_LEAF, distance=0.085, fragments=(3, 10))) == 2
-    assert len(cluster_trusses(_AROUND_A_LEAF, distance=0.085, fragments=(6, 4))) == 2
-    higher = _AROUND_A_LEAF[:3] + [(x, y, z + 0.06) for x, y, z in _AROUND_A_LEAF[3:]]
-    assert len(cluster_trusses(higher, distance=0.085, fragments=(6, 10))) == 2   # 13.8 cm apart
+def test_a_tomato_is_known_within_the_gate_only() -> None:
+    # a track 3 cm from a known tomato is that tomato; one 5 cm away is another
+    tomatoes = [(0.87, 0.0, 0.40 + 0.06 * i) for i in range(6)]
+    known = [(x, y + 0.03, z) for x, y, z in tomatoes[:2]] + [(x, y + 0.05, z) for x, y, z in
+                                                              tomatoes[2:4]]
+    (left,) = cluster_trusses(tomatoes, distance=0.085, known=known, gate=0.04)
+    assert left.n_tomatoes == 4
