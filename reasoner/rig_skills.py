@@ -245,15 +245,18 @@ class RigSkills:
         return record
 
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
-        """Skill B around the requested predicted truss position. The tomatoes of the earlier
-        executions' detections that the look's hypothesis matches to other trusses
-        (``request.others``) are known to its perception: seen again at the edge of its views
-        they are not counted with the truss it looks for (a look from one side at a truss sees the
-        next one's lowest or highest tomatoes, which single linkage would join to it)."""
-        config = self.look_config(request)
-        perception = dataclasses.replace(self.perception(request), known=self.elsewhere(request))
-        skill = LookAroundSkill(perception, keep_images=self.keep_images)
-        return self._run(skill, config, request)
+        """Skill B around the requested predicted truss position."""
+        skill = LookAroundSkill(self.look_perception(request), keep_images=self.keep_images)
+        return self._run(skill, self.look_config(request), request)
+
+    def look_perception(self, request: SkillRequest) -> TrussPerception:
+        """A look's perception: the tomatoes of the earlier executions' detections that the
+        look's hypothesis matches to other trusses (``request.others``) are known to it: seen
+        again at the edge of its views they are not counted with the truss it looks for (a look
+        from one side at a truss sees the next one's lowest or highest tomatoes, which single
+        linkage would join to it). Not so the design-time perception."""
+        known = self.elsewhere(request) if self.split_merged else ()
+        return dataclasses.replace(self.perception(request), known=known)
 
     def elsewhere(self, request: SkillRequest) -> tuple[Vec3, ...]:
         """The tomatoes of the earlier executions' detections at ``request.others``: other

@@ -126,8 +126,13 @@ def test_a_look_knows_the_tomatoes_of_the_detections_matched_to_other_trusses() 
     rig.results.append(SkillResult("A", (), (below, above), (), None))
     request = look_request(wm, plant, skill, wm.trusses(plant)[1].iri, (0.50, 0.70))
     assert rig.elsewhere(request) == ()
-    assert rig.elsewhere(dataclasses.replace(request, others=(above.position,))) == \
-        above.tomato_positions
+    aimed = dataclasses.replace(request, others=(above.position,))
+    assert rig.elsewhere(aimed) == above.tomato_positions
+    assert rig.look_perception(aimed).known == above.tomato_positions
+    # the design-time perception (the paper's) knows nothing of other trusses
+    design = RigSkills(_OutOfReach(), split_merged=False)
+    design.results.append(SkillResult("A", (), (below, above), (), None))
+    assert design.look_perception(aimed).known == ()
 
 
 def test_a_tomato_is_known_as_another_truss_s_within_the_smallest_tomato_s_diameter() -> None:
