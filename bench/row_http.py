@@ -10,7 +10,8 @@ What it measures (the target: decision latency over HTTP ≤ 5 ms p95 at 1,000 p
   one hypothesis revises the first, the task concludes, with a decision record per step.
 * Load time: the dataset is built in an embedded store (not timed), written as N-Quads and
   sent to a fresh ``oxigraph serve`` on a free loopback port, as ``hypograph row`` starts it
-  (:class:`sim.server.OxigraphServer`: the binary beside this Python, a store on disk),
+  (:class:`sim.server.OxigraphServer`: the binary beside this Python, a store on disk, or in
+  the server's memory with ``--server memory``),
   either in one request (``--load bulk``, default: a POST of the whole dataset to the server's
   graph store, ``/store``) or one Graph Store Protocol request per named graph (``--load gsp``:
   ``POST /store?graph=IRI`` with N-Triples), never quad by quad.
@@ -195,15 +196,16 @@ def round_trip_ms(wm: WorldModel, repeat: int) -> float:
     return statistics.median(times) * 1e3
 
 
-def run(plants_n: int, how: str, repeat: int, seed: int) -> dict[str, Any]:
+def run(plants_n: int, how: str, repeat: int, seed: int, server: str = "disk") -> dict[str, Any]:
     """Build the row, load it into a fresh server, and time decisions over HTTP and embedded."""
     start = time.perf_counter()
     local, plants = build(plants_n, seed)
     result: dict[str, Any] = {"plants": plants_n, "quads": local.quad_count(),
                               "graphs": len(local.graphs()),
-                              "build_s": time.perf_counter() - start, "load": how}
-    with OxigraphServer() as server:
-        url = server.url
+                              "build_s": time.perf_counter() - start, "load": how,
+                              "server": server}
+    with OxigraphServer(memory=server == "memory") as running:
+        url = running.url
         result["load_s"], result["requests"] = load(url, local, how)
         remote = WorldModel(endpoint=url)
         if remote.quad_count() != result["quads"]:
@@ -230,7 +232,8 @@ def report(r: dict[str, Any]) -> str:
     lines = [
         f"Decision latency over HTTP on `oxigraph serve` ({MODEL}, every task concluded; commit "
         f"{source_version()}; pyoxigraph {ox.__version__}, Python {platform.python_version()}, "
-        f"{platform.machine()}, {os.cpu_count()} CPUs; load avg {r['loadavg']:.1f})",
+        f"{platform.machine()}, {os.cpu_count()} CPUs; load avg {r['loadavg']:.1f}; the server's "
+        f"store {'in memory' if r['server'] == 'memory' else 'on disk'})",
         "",
         "| plants | quads | graphs | load | requests | load (s) | HTTP median (ms) | HTTP p95 (ms) "
         "| embedded median (ms) | embedded p95 (ms) | decisions |",
@@ -251,8 +254,8 @@ def report(r: dict[str, Any]) -> str:
     lines += ["", f"A request that evaluates nothing (`ASK {{}}`) takes {r['floor_ms']:.3f} ms over "
               f"HTTP (median): the fixed cost of a request, {calls * r['floor_ms']:.2f} ms for the "
               f"{calls} queries of a decision; the rest of the difference to the embedded store "
-              "is the server's evaluation on its on-disk store and the results written and read "
-              "as JSON."]
+              f"is the server's evaluation on its {'in-memory' if r['server'] == 'memory' else 'on-disk'} "
+              "store and the results written and read as JSON."]
     passed = h["p95_ms"] <= TARGET_P95_MS
     lines += ["", f"{'PASS' if passed else 'FAIL'}: decision over HTTP ≤ {TARGET_P95_MS} ms p95 at "
               f"{r['plants']:,} plants: {h['p95_ms']:.3f} ms"]
@@ -269,6 +272,9 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser.add_argument("--load", choices=("bulk", "gsp"), default="bulk",
                         help="bulk: the whole dataset in one POST to /store (default); gsp: one "
                         "Graph Store Protocol POST per named graph")
+    parser.add_argument("--server", choices=("disk", "memory"), default="disk",
+                        help="the server's store: on disk, as hypograph row starts it (default), "
+                        "or in its memory")
     parser.add_argument("--repeat", type=int, help="decisions timed (default 1000, quick 100)")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--markdown", type=Path, help="also write the report to this file")
@@ -284,7 +290,7 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(argv)
     started = time.perf_counter()
-    result = run(args.plants, args.load, args.repeat, args.seed)
+    result = run(args.plants, args.load, args.repeat, args.seed, args.server)
     text = report(result) + f"\n\n({result['build_s']:.0f} s to build the row, " \
         f"{time.perf_counter() - started:.0f} s in all)"
     print(text)

@@ -60,13 +60,17 @@ class OxigraphServer:
     Args:
         location: the store folder; None for a temporary one, removed when the server stops.
         start_timeout: seconds to wait for the server to answer.
+        memory: keep the store in the server's memory instead (``location`` is then not used;
+            everything is gone when the server stops).
 
     Attributes:
         url: the endpoint, ``http://127.0.0.1:PORT`` (set once started).
         log: the file the server's messages go to.
     """
 
-    def __init__(self, location: str | Path | None = None, *, start_timeout: float = 20.0) -> None:
+    def __init__(self, location: str | Path | None = None, *, start_timeout: float = 20.0,
+                 memory: bool = False) -> None:
+        self.memory = memory
         self._temporary = tempfile.TemporaryDirectory(prefix="hypograph-oxigraph-") \
             if location is None else None
         folder = Path(self._temporary.name) if self._temporary else Path(location or ".")
@@ -89,7 +93,9 @@ class OxigraphServer:
         port = free_port()
         with self.log.open("wb") as out:
             self._process = subprocess.Popen(
-                [binary, "serve", "--location", str(self.location), "--bind", f"127.0.0.1:{port}"],
+                [binary, "serve",
+                 *([] if self.memory else ["--location", str(self.location)]),
+                 "--bind", f"127.0.0.1:{port}"],
                 stdout=subprocess.DEVNULL, stderr=out)
         self.url = f"http://127.0.0.1:{port}"
         deadline = time.monotonic() + self.start_timeout
