@@ -36,7 +36,6 @@ import numpy as np
 
 from reasoner.errors import InputError, ScenarioError
 from reasoner.planning import DEFAULT_PLANNER
-from reasoner.query_machine import QueryMachine
 from reasoner.report import Report
 from reasoner.rig_skills import RigSkills
 from reasoner.vocabulary import local_name
@@ -45,8 +44,7 @@ from reasoner.world_model.instances import RevisionOutcome
 from sim.camera import CameraModel
 from sim.episode import Episode, TrussInstance, stem_truss_center, truss_tomatoes
 from sim.ground_truth import ground_truth_quads
-from sim.report import build_report
-from sim.run import abandon_stopped
+from sim.run import run_task
 from sim.scenario import check_against_model, read_toml, resolve_prior
 from sim.scenario_parser import ScenarioParser
 from sim.scenario_spec import IntParam, LeafSpec, Param, Scenario, sample_leaves
@@ -300,16 +298,10 @@ def run_revisit(
             skills = RigSkills(rig)
             task = wm.start_task(plant, f"revisit {scenario.name}, episode {episode}, visit "
                                         f"{visit.number}", planner=planner)
-            try:
-                wm.insert(ground_truth_quads(task, plant, (ep.scenario, ep.index, ep.seed),
-                                             ep.ground_truth()))
-                machine = QueryMachine(wm, plant, skills.executors(), on_step=on_step,
-                                       planner=planner, look_options=skills.look_options)
-                machine.run(task)
-                report = build_report(wm, task)
-            except BaseException as error:
-                abandon_stopped(wm, task, error, None)
-                raise
+            truth = ground_truth_quads(task, plant, (ep.scenario, ep.index, ep.seed),
+                                       ep.ground_truth())
+            report, _ = run_task(wm, task, plant, skills, truth, on_step=on_step,
+                                 planner=planner)
         outcome = wm.revise(plant, task)
         found = _changes_found(outcome)
         reports.append({

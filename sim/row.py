@@ -27,16 +27,14 @@ from pyoxigraph import NamedNode
 from reasoner.errors import ScenarioError
 from reasoner.handover import hand_over
 from reasoner.planning import DEFAULT_PLANNER
-from reasoner.query_machine import QueryMachine
 from reasoner.report import Report
 from reasoner.rig_skills import RigSkills
 from reasoner.world_model import WorldModel
 from sim.camera import CameraModel
 from sim.episode import Episode, StemInstance
 from sim.ground_truth import ground_truth_quads
-from sim.report import build_report
 from sim.row_scenario import RowScenario, load_row
-from sim.run import abandon_stopped
+from sim.run import run_task
 from sim.scenario import check_against_model
 from sim.scenario_spec import sample_episode
 from sim.worker import episode_rig
@@ -169,19 +167,13 @@ def work_plant(
         skills = RigSkills(rig)
         task = wm.start_task(plant, f"row {row.name}, episode {episode}, plant {plant}",
                              owner=owner, planner=planner)
-        try:
-            wm.insert(ground_truth_quads(
-                task, plant, (row.name, episode, scene.seed),
-                [(t.model, t.center) for t in scene.trusses],
-                plants=[t.plant for t in scene.trusses]))
-            taken = wm.take_in_evidence(task, plant) if evidence else []
-            machine = QueryMachine(wm, plant, skills.executors(), on_step=on_step,
-                                   planner=planner, look_options=skills.look_options)
-            result = machine.run(task)
-            report = build_report(wm, task)
-        except BaseException as error:
-            abandon_stopped(wm, task, error, owner)
-            raise
+        truth = ground_truth_quads(task, plant, (row.name, episode, scene.seed),
+                                   [(t.model, t.center) for t in scene.trusses],
+                                   plants=[t.plant for t in scene.trusses])
+        taken: list[NamedNode] = []
+        report, result = run_task(
+            wm, task, plant, skills, truth, owner=owner, on_step=on_step, planner=planner,
+            first=(lambda: taken.extend(wm.take_in_evidence(task, plant))) if evidence else None)
     # the task has ended (done or undetermined): what it left over goes to the neighbours
     handed = hand_over(wm, task, [name for name in poses if name != plant]) if evidence else []
     report["plant"] = plant

@@ -135,12 +135,7 @@ class _RowParser(ScenarioParser):
             raise self.fail("", "'row' must be a table ([row])")
         where = "[row]: "
         self.keys(table, _ROW_KEYS, where)
-        episodes = self.integer(data["episodes"], "", "episodes")
-        seed = self.integer(data["seed"], "", "seed")
-        if episodes < 1:
-            raise self.fail("", "key 'episodes' must be at least 1")
-        if seed < 0:
-            raise self.fail("", "key 'seed' must not be negative")
+        episodes, seed = self.episodes_and_seed(data)
         standoff = self.number(table.get("standoff", 0.95), where, "standoff")
         reach = self.number(table.get("reach", 1.0), where, "reach")
         if standoff <= 0 or reach <= 0:

@@ -20,11 +20,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pyoxigraph import NamedNode
+from pyoxigraph import NamedNode, Quad
 
 from reasoner.errors import HypographError, InputError
 from reasoner.planning import DEFAULT_PLANNER
-from reasoner.query_machine import QueryMachine
+from reasoner.query_machine import QueryMachine, TaskOutcome
 from reasoner.report import Report
 from reasoner.report_page import check_page
 from reasoner.rig_skills import RigSkills
@@ -113,19 +113,12 @@ def run_episode(
                            split_merged=split_merged)
         task = wm.start_task(setup.plant, f"scenario {setup.scenario.name}, episode {episode}",
                              owner=owner, planner=planner)
-        try:
-            # the ground truth, in its own graph, so the stored episode can be scored afterwards
-            sampled = setup.episode
-            wm.insert(ground_truth_quads(task, setup.plant, (sampled.scenario, sampled.index,
-                                                             sampled.seed), sampled.ground_truth()))
-            machine = QueryMachine(wm, setup.plant, skills.executors(), on_step=on_step,
-                                   max_hypotheses=max_hypotheses, solve_timeout=solve_timeout,
-                                   planner=planner, look_options=skills.look_options)
-            result = machine.run(task)
-            report = build_report(wm, task)
-        except BaseException as error:
-            abandon_stopped(wm, task, error, owner)
-            raise
+        sampled = setup.episode
+        truth = ground_truth_quads(task, setup.plant, (sampled.scenario, sampled.index,
+                                                       sampled.seed), sampled.ground_truth())
+        report, result = run_task(wm, task, setup.plant, skills, truth, owner=owner,
+                                  on_step=on_step, planner=planner,
+                                  max_hypotheses=max_hypotheses, solve_timeout=solve_timeout)
         report["seconds"] = {
             "total": round(time.perf_counter() - start, 3),
             "skills": round(skills.seconds, 3),
@@ -144,6 +137,33 @@ def run_episode(
             if page is not None:
                 write_page(wm, task, report, frames, page)
     return report
+
+
+def run_task(
+    wm: WorldModel, task: NamedNode, plant: str, skills: RigSkills, truth: list[Quad], *,
+    owner: NamedNode | None = None, on_step: Callable[[str], None] | None = None,
+    planner: str = DEFAULT_PLANNER, max_hypotheses: int | None = None,
+    solve_timeout: float | None = None, first: Callable[[], object] | None = None,
+) -> tuple[Report, TaskOutcome]:
+    """Run the started ``task`` on ``plant`` with the rig's skills, to its end; return its report
+    and how it ended.
+
+    The ground truth (``truth``) goes first, in its own graph, so the stored task can be scored
+    afterwards; then ``first`` (e.g. taking in a neighbour's evidence), the query machine and the
+    report. A run that fails on the way leaves the task abandoned with the error (re-raised).
+    """
+    try:
+        wm.insert(truth)
+        if first is not None:
+            first()
+        machine = QueryMachine(wm, plant, skills.executors(), on_step=on_step,
+                               max_hypotheses=max_hypotheses, solve_timeout=solve_timeout,
+                               planner=planner, look_options=skills.look_options)
+        result = machine.run(task)
+        return build_report(wm, task), result
+    except BaseException as error:
+        abandon_stopped(wm, task, error, owner)
+        raise
 
 
 def abandon_stopped(wm: WorldModel, task: NamedNode, error: BaseException,

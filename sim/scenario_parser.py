@@ -46,12 +46,7 @@ class ScenarioParser:
         plant = self.plant(plant_data)
         trusses = tuple(self.truss(t, i) for i, t in enumerate(self.tables(data, "truss"), 1))
         leaves = tuple(self.leaf(t, i) for i, t in enumerate(self.tables(data, "leaf"), 1))
-        episodes = self.integer(data["episodes"], "", "episodes")
-        seed = self.integer(data["seed"], "", "seed")
-        if episodes < 1:
-            raise self.fail("", "key 'episodes' must be at least 1")
-        if seed < 0:
-            raise self.fail("", "key 'seed' must not be negative")
+        episodes, seed = self.episodes_and_seed(data)
         scenario = Scenario(
             name=self.string(data["name"], "", "name"),
             description=self.string(data.get("description", ""), "", "description"),
@@ -66,6 +61,16 @@ class ScenarioParser:
         self.check_references(scenario)
         self.check_heights(scenario)
         return scenario
+
+    def episodes_and_seed(self, data: Mapping[str, Any]) -> tuple[int, int]:
+        """The top-level ``episodes`` (at least 1) and ``seed`` (not negative)."""
+        episodes = self.integer(data["episodes"], "", "episodes")
+        seed = self.integer(data["seed"], "", "seed")
+        if episodes < 1:
+            raise self.fail("", "key 'episodes' must be at least 1")
+        if seed < 0:
+            raise self.fail("", "key 'seed' must not be negative")
+        return episodes, seed
 
     def tables(self, data: Mapping[str, Any], key: str) -> list[dict[str, Any]]:
         tables = data.get(key, [])

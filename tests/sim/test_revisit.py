@@ -135,7 +135,7 @@ def test_a_revisit_task_that_fails_part_way_is_left_abandoned_with_the_error(
     def broken(self: object, task: object) -> None:
         raise RuntimeError("the arm stopped")
 
-    monkeypatch.setattr("sim.revisit.QueryMachine.run", broken)
+    monkeypatch.setattr("reasoner.query_machine.QueryMachine.run", broken)
     wm = WorldModel()
     with pytest.raises(RuntimeError, match="the arm stopped"):
         run_revisit(_file(tmp_path, "[[visit]]\ndays = 3\n"), wm=wm)

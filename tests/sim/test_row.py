@@ -141,7 +141,7 @@ def test_a_visit_that_fails_leaves_its_task_abandoned_with_the_error(
     def broken(self: object, task: object) -> None:
         raise RuntimeError("the arm stopped")
 
-    monkeypatch.setattr("sim.row.QueryMachine.run", broken)
+    monkeypatch.setattr("reasoner.query_machine.QueryMachine.run", broken)
     wm = WorldModel()
     row = load_row(ROW)
     prepare_row(wm, row)
