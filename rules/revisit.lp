@@ -12,6 +12,9 @@
 %
 % Input (windows)
 %   known(T, Z)               the current revision knows truss T, measured Z above the stem base.
+%   known_radial(T, R)        optional: and R from the stem axis.
+%   tolerance(Tol)            optional, default 0: the association's measurement tolerance,
+%                             which widens every range it is given.
 %   days(N)                   whole days since that visit (rounded up).
 %   lowering(Lo, Hi)          the plant model's lowering per day (tom:loweringPerDayMin/Max).
 %   slack(S)                  how far a measured centre may be off (a truss seen partly).
@@ -29,6 +32,12 @@
 %                             off by more (a truss seen in part, its centre towards the part
 %                             seen) is no localisation of that truss, and the task looks for it
 %                             again; the slot lies the model's spacing above the top.
+%   instance_radial(T, Lo, Hi)  known T's centre lies [Lo, Hi] from the stem axis: where it was
+%                             measured, +- the slack less the tolerance (which the association
+%                             adds again: in all, the slack). A lowering moves a truss down, not away
+%                             from the stem, so a detection farther off (a truss seen in part
+%                             beside a leaf, its centre towards the part seen) is no
+%                             localisation of that truss, and the task looks for it again.
 %   harvestable(T)            known truss T may be gone: a look that could see it and saw
 %                             nothing in its window says harvested (hypotheses.lp).
 %   instance_required(T)      the task must localise known truss T (or find it harvested); a new
@@ -48,6 +57,8 @@
 %                             visit is no coherent revision of the one before.
 
 #defined known/2.
+#defined known_radial/2.
+#defined tolerance/1.
 #defined days/1.
 #defined lowering/2.
 #defined slack/1.
@@ -74,6 +85,9 @@ instance_spacing(T1, T2, Z2 - Z1 - S, Z2 - Z1 + S) :-
     next_up(T1, T2), known(T1, Z1), known(T2, Z2), slack(S).
 instance_spacing(T, New, L, H) :- slot(New), top(T, _), sp(L, H).
 
+tol(X) :- X = #max { T : tolerance(T) ; 0 }.
+instance_radial(T, R - S + X, R + S - X) :- known_radial(T, R), slack(S), tol(X).
+
 harvestable(T) :- known(T, _).
 instance_required(T) :- known(T, _).
 
@@ -89,6 +103,7 @@ strays(T) :- move(T, M), lowered(D), slack(S), D - M > 2 * S.
 
 #show instance_truss/4.
 #show instance_spacing/4.
+#show instance_radial/3.
 #show harvestable/1.
 #show instance_required/1.
 #show slot/1.

@@ -57,6 +57,9 @@ from reasoner.world_model.terms import integer, node, optional_node, real, text
 from skills.types import Vec3
 
 DAY = dt.timedelta(days=1)
+ASSOCIATION_TOLERANCE = 0.02
+"""The measurement tolerance (m) the association widens every range by (the query machine's
+default): a known truss's distance from the stem axis is its window less it (rules/revisit.lp)."""
 
 
 def _mm(metres: float) -> int:
@@ -305,6 +308,11 @@ class Instances(Hypotheses, Measurements, Frames):
         facts = [fact("days", days), fact("lowering", _mm(lo), _mm(hi)), fact("slack", _mm(radius)),
                  fact("slot", self._slot(plant).value)]
         facts += [fact("known", t.iri.value, _mm(t.position[2])) for t in known]
+        radial = self.stem_coordinates(plant, [self.to_robot_frame(plant, t.position)
+                                               for t in known])
+        facts += [fact("known_radial", t.iri.value, _mm(r))
+                  for t, (_, r) in zip(known, radial, strict=True)]
+        facts.append(fact("tolerance", _mm(ASSOCIATION_TOLERANCE)))
         facts += [fact("model_spacing", _mm(s.z_min), _mm(s.z_max))
                   for s in super().spacings(plant)]
         return facts
@@ -322,12 +330,16 @@ class Instances(Hypotheses, Measurements, Frames):
         answer = _solve_revisit(self._window_facts(plant, revision, known))
         model = {t.iri.value: t for t in super().trusses(plant)}
         top = max(model.values(), key=lambda t: t.rank)
+        radial = {str(t): (int(lo) / 1000.0, int(hi) / 1000.0)
+                  for t, lo, hi in atoms(answer, "instance_radial", 3)}
         trusses = []
         for iri, rank, lo, hi in sorted(atoms(answer, "instance_truss", 4), key=lambda a: int(a[1])):
             template = model.get(str(iri), top)
+            # a known truss where it was measured from the stem axis; a new one where the model says
+            r_lo, r_hi = radial.get(str(iri), (template.radial_min, template.radial_max))
             trusses.append(ModelTruss(
                 NamedNode(str(iri)), local_name(str(iri)), int(rank), int(lo) / 1000.0,
-                int(hi) / 1000.0, template.radial_min, template.radial_max,
+                int(hi) / 1000.0, r_lo, r_hi,
                 template.tomatoes_min, template.tomatoes_max, template.tomato_radius_min,
                 template.tomato_radius_max, template.tomato_spacing_max))
         spacings = [Spacing(NamedNode(str(a)), NamedNode(str(b)), int(lo) / 1000.0,

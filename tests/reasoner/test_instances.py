@@ -5,6 +5,7 @@ found, recorded and queried."""
 from __future__ import annotations
 
 import datetime as dt
+import math
 from pathlib import Path
 
 import pytest
@@ -102,6 +103,32 @@ def test_a_known_truss_hidden_behind_a_leaf_is_found_not_harvested(memory_wm: Wo
     assert outcome.status == "done"
     assert revision.changes.harvested == ()
     assert revision.changes.lowered == pytest.approx(0.04, abs=0.002)
+
+
+def test_a_known_truss_is_looked_for_where_it_was_measured_from_the_stem(
+        memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    memory_wm.visit_time = FIRST + dt.timedelta(days=3)
+    axis = memory_wm.stem_point(PLANT, 0.0)
+    radial = round(math.dist(axis[:2], (0.87, 0.0)), 3)
+    # +- the slack (35 mm) less the association's tolerance (20 mm); the slot as the model says
+    assert {t.name: (round(t.radial_min or 0, 3), round(t.radial_max or 0, 3))
+            for t in memory_wm.trusses(PLANT)} == {
+        "truss1": (radial - 0.015, radial + 0.015), "truss2": (radial - 0.015, radial + 0.015),
+        "truss3": (radial - 0.015, radial + 0.015), "truss4": (0.04, 0.12)}
+
+
+def test_a_known_truss_seen_farther_from_the_stem_than_the_slack_is_not_localised(
+        memory_wm: WorldModel) -> None:
+    # truss2 seen again 5 cm nearer the camera (in part, beside a leaf): not taken for truss2,
+    # looked for again, and with no better view the visit concludes nothing
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    world = FakeWorld([FakeTruss((0.87, 0.0, 0.32)), FakeTruss((0.82, 0.0, 0.54)),
+                       FakeTruss((0.87, 0.0, 0.76))])
+    outcome, revision = _visit(memory_wm, world, 3)
+    assert outcome.status == "undetermined"
+    assert revision.revision is None
+    assert world.calls == ["scan", "look_around"]
 
 
 def test_an_undetermined_visit_writes_no_revision(memory_wm: WorldModel) -> None:

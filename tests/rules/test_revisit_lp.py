@@ -47,6 +47,20 @@ def test_known_neighbours_keep_their_measured_gap() -> None:
         "instance_spacing(t3,t4,180,280)")}
 
 
+@pytest.mark.parametrize(("facts", "expected"), [
+    pytest.param("known_radial(t1, 80). known_radial(t2, 60). slack(35). tolerance(20).",
+                 "instance_radial(t1,65,95) instance_radial(t2,45,75)",
+                 id="where-each-was-measured-from-the-stem-the-slack-less-the-tolerance"),
+    pytest.param("known_radial(t1, 80). slack(35).", "instance_radial(t1,45,115)",
+                 id="no-tolerance-the-slack-alone"),
+])
+def test_a_known_truss_stays_as_far_from_the_stem_as_it_was(facts: str, expected: str) -> None:
+    # a lowering moves a truss down, not away from the stem: a detection farther off (seen in
+    # part beside a leaf, 5 cm nearer the camera) is not that truss
+    result = run("revisit", None, KNOWN + facts)
+    assert answers(result, "instance_radial") == {answer(expected)}
+
+
 def test_known_trusses_are_required_and_may_be_harvested() -> None:
     result = run("revisit", None, WINDOWS)
     assert answers(result, "harvestable", "instance_required") == {answer(
