@@ -10,7 +10,7 @@
     hypograph sim --scenario FILE --skill A [--json] [--save-images DIR]   one skill alone
     hypograph experiment [--situations …] [--episodes N] [--jobs J | --scheduler ADDR] [--out DIR]
     hypograph revisit --scenario FILE [--store P] [--json]                one plant, visit by visit
-    hypograph row --scenario FILE --robots R [--endpoint URL] [--json]   robots on a row
+    hypograph row --scenario FILE --robots R [--endpoint URL] [--scheduler ADDR] [--json]
     hypograph rules FILE.lp… [clingo options]                             the stock clingo
 
 User errors print one line on stderr (``hypograph: error: …``) and exit with status 1, or 2 for
@@ -653,12 +653,19 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("row", help="several robots work a row of plants on one shared world model")
     p.add_argument("--scenario", metavar="FILE", required=True, help="row scenario TOML")
     p.add_argument("--robots", type=_natural("", least=1), default=2, metavar="R",
-                   help="robot processes, each with its own world model on the endpoint")
+                   help="robots (local processes, or Dask tasks), each with its own world model "
+                        "on the endpoint")
     p.add_argument("--endpoint", metavar="URL", type=_endpoint,
                    help="SPARQL 1.1 endpoint to share (default: an oxigraph serve started for "
                         "the run, with a temporary store, stopped after)")
     p.add_argument("--episode", type=_natural("episodes are numbered from 0"), default=0,
                    metavar="I", help="the row's episode, from 0; its seed is the row's seed + I")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run each robot as a task on a worker of its own of the Dask cluster of "
+                        "this scheduler (tcp://HOST:8786) instead of a local process; every "
+                        "worker must reach the endpoint: on several machines give --endpoint "
+                        "of a server they all reach (without it, the run's server listens on "
+                        "this machine's address toward the scheduler)")
     p.add_argument("--json", action="store_true", help="print the row report as one JSON object")
     p.add_argument("--width", type=_width, default=320,
                    help=f"image width in pixels, {IMAGE_WIDTHS[0]}..{IMAGE_WIDTHS[1]} (height = 3/4)")

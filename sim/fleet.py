@@ -1,17 +1,22 @@
-"""Several robots on one row (``hypograph row``): robot processes sharing one world model.
+"""Several robots on one row (``hypograph row``): robots sharing one world model.
 
-Each robot is a process of its own (multiprocessing, spawn) with its own world model on the
-shared SPARQL endpoint. A robot loops: read the run's claims, let ``rules/claims.lp`` name the
-next plant (:mod:`reasoner.assignment`), append a claim, wait out the settle time, read back,
-and work the plant (:func:`sim.row.work_plant`) only if its claim won; a robot that lost moves
-on. A thread of each robot appends heartbeats; a plant whose robot fell silent before finishing
-it is reclaimed by another robot, which ends the silent robot's task there as abandoned. The
-robots stop when every plant is finished. Nothing is assigned by this process: it prepares the
-world model (the plants' models, the run), starts the robots, relays what they finished, and
-reads the world model afterwards for the row report (:mod:`sim.row_report`).
+Each robot is a process of its own (multiprocessing, spawn), or with ``--scheduler`` a task on
+a Dask worker of its own (:mod:`sim.parallel`), with its own world model on the shared SPARQL
+endpoint; :func:`robot_main` is the same either way. A robot loops: read the run's claims, let
+``rules/claims.lp`` name the next plant (:mod:`reasoner.assignment`), append a claim, wait out
+the settle time, read back, and work the plant (:func:`sim.row.work_plant`) only if its claim
+won; a robot that lost moves on. A thread of each robot appends heartbeats; a plant whose robot
+fell silent before finishing it is reclaimed by another robot, which ends the silent robot's
+task there as abandoned. The robots stop when every plant is finished. Nothing is assigned by
+this process: it prepares the world model (the plants' models, the run), starts the robots,
+relays what they finished, and reads the world model afterwards for the row report
+(:mod:`sim.row_report`).
 
 Without an endpoint, :func:`run_fleet` starts ``oxigraph serve`` for the run
-(:class:`sim.server.OxigraphServer`) and stops it after.
+(:class:`sim.server.OxigraphServer`) and stops it after: on the loopback address, or with a
+scheduler on this machine's address toward it, where the workers of one machine or of its
+network reach it. Either way every robot must reach the endpoint, and the fleet checks that
+each Dask worker does before the robots start.
 """
 
 from __future__ import annotations
@@ -19,8 +24,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
-import multiprocessing
-import queue
 import sys
 import threading
 import time
@@ -40,6 +43,7 @@ from reasoner.rule_engine import Fact
 from reasoner.vocabulary import AGENT_BASE, plant_iri
 from reasoner.world_model import WorldModel
 from reasoner.world_model.claims import ClaimBoard, RowTask, start_run
+from sim.parallel import DaskRobots, LocalRobots, episode_lock, robots_on
 from sim.row_scenario import RowScenario, load_row
 from sim.server import OxigraphServer, answers
 
@@ -107,7 +111,7 @@ def robot_iri(run: NamedNode, index: int) -> NamedNode:
     return NamedNode(f"{AGENT_BASE}robot/{run.value.rsplit('/', 1)[-1]}-{index}")
 
 
-# --- one robot (a process of its own) ----------------------------------------------------------
+# --- one robot (a process or a Dask task of its own) ----------------------------------------------------------
 
 
 class _Heart(threading.Thread):
@@ -124,6 +128,12 @@ class _Heart(threading.Thread):
             with contextlib.suppress(HypographError, OSError):  # the next beat may get through
                 self.board.beat()
             self.stopped.wait(self.beat)
+
+    def stop(self) -> None:
+        """Stop beating (at once, not after the next beat) and let go of the connection."""
+        self.stopped.set()
+        self.join(timeout=10)
+        self.board.wm.close()
 
 
 @contextlib.contextmanager
@@ -174,11 +184,19 @@ def _abandon_stale(wm: WorldModel, board: ClaimBoard, stale: NamedNode, plant: s
 
 
 def robot_main(index: int, robots: int, endpoint: str, run: NamedNode, row: RowScenario,
-               options: FleetOptions, work: Work | None, messages: Any) -> None:
+               options: FleetOptions, work: Work | None, messages: Any, stop: Any) -> int:
     """One robot's life: claim, work, next, until every plant of the row is finished.
 
-    Tells the fleet on ``messages`` each plant it finished, each claim it lost, and an error
-    that stopped it (then exits non-zero: its claim goes stale and another robot reclaims it).
+    The same function whether it runs as a spawned process or as a task on a Dask worker
+    (:mod:`sim.parallel`): it tells the fleet on ``messages`` (``put``) each plant it finished,
+    each claim it lost, and an error that stopped it, and stops before its next claim once
+    ``stop`` is set (``is_set``). A robot that finds signs of life of its own in the run was
+    started before (a Dask worker that died while it ran, and the scheduler ran the task
+    again): it stops at once, as a second robot of the same name would break the claims.
+
+    Returns:
+        0 once the row is finished; 1 after an error (its claim goes stale, and another robot
+        reclaims the plant).
     """
     from sim import worker
 
@@ -188,48 +206,60 @@ def robot_main(index: int, robots: int, endpoint: str, run: NamedNode, row: RowS
 
         work = work_plant
     robot = robot_iri(run, index)
+    heart: _Heart | None = None
     try:
-        wm = WorldModel(endpoint=endpoint, load_ontology=False)
-        board = ClaimBoard(wm, run, robot)
-        heart = _Heart(endpoint, run, robot, options.beat)
-        heart.start()
-        plants = [plant_iri(p.name) for p in row.plants]
-        names = {plant_iri(p.name): p.name for p in row.plants}
-        start = (index - 1) * len(plants) // robots
-        samples: list[float] = []
-        released = 0
-        with _decision_timer(samples):
-            while True:
-                now = assign(board.state(), plants, robot, stale_after=options.stale_after,
-                             start=start)
-                if now.row_done:
-                    break
-                if now.next is None:
-                    time.sleep(options.poll)
-                    continue
-                attempt = try_claim(board, now.next, plants, reclaims=now.reclaims,
-                                    stale_after=options.stale_after, start=start,
-                                    settle=options.settle)
-                released = released + 1 if attempt == "released" else 0
-                if released == MAX_RELEASES:
-                    raise StoreError(f"{released} claims in a row took longer to write than half "
-                                     f"the settle time ({options.settle} s): raise --settle")
-                if attempt != "won":
-                    messages.put((attempt, index, names[now.next]))
-                    continue
-                if now.reclaims is not None:
-                    _abandon_stale(wm, board, now.reclaims, names[now.next], robot)
-                    messages.put(("reclaimed", index, names[now.next]))
-                samples.clear()
-                report = work(wm, row, names[now.next], episode=options.episode, owner=robot,
-                              width=options.width, planner=options.planner, on_step=None)
-                messages.put(("finished", index, _summary(wm, report, index, robot, samples)))
-        heart.stopped.set()
+        with WorldModel(endpoint=endpoint, load_ontology=False) as wm:
+            board = ClaimBoard(wm, run, robot)
+            if robot in board.state().ages:
+                raise HypographError("started again after its first run in this run stopped "
+                                     "(a Dask worker lost); it stops, and its plant is "
+                                     "reclaimed")
+            heart = _Heart(endpoint, run, robot, options.beat)
+            heart.start()
+            plants = [plant_iri(p.name) for p in row.plants]
+            names = {plant_iri(p.name): p.name for p in row.plants}
+            start = (index - 1) * len(plants) // robots
+            samples: list[float] = []
+            released = 0
+            with _decision_timer(samples):
+                while not stop.is_set():
+                    now = assign(board.state(), plants, robot, stale_after=options.stale_after,
+                                 start=start)
+                    if now.row_done:
+                        return 0
+                    if now.next is None:
+                        time.sleep(options.poll)
+                        continue
+                    attempt = try_claim(board, now.next, plants, reclaims=now.reclaims,
+                                        stale_after=options.stale_after, start=start,
+                                        settle=options.settle)
+                    released = released + 1 if attempt == "released" else 0
+                    if released == MAX_RELEASES:
+                        raise StoreError(f"{released} claims in a row took longer to write than "
+                                         f"half the settle time ({options.settle} s): raise "
+                                         "--settle")
+                    if attempt != "won":
+                        messages.put((attempt, index, names[now.next]))
+                        continue
+                    if now.reclaims is not None:
+                        _abandon_stale(wm, board, now.reclaims, names[now.next], robot)
+                        messages.put(("reclaimed", index, names[now.next]))
+                    samples.clear()
+                    with episode_lock:  # a process's visits share its rig
+                        report = work(wm, row, names[now.next], episode=options.episode,
+                                      owner=robot, width=options.width,
+                                      planner=options.planner, on_step=None)
+                    messages.put(("finished", index, _summary(wm, report, index, robot,
+                                                              samples)))
+            raise HypographError("stopped by the fleet")
     except BaseException as error:
         what = str(error) if isinstance(error, HypographError | SkillError) \
             else f"{type(error).__name__}: {error}"
         messages.put(("error", index, f"robot {index}: {what}"))
-        raise SystemExit(1) from None
+        return 1
+    finally:  # on a Dask worker the process lives on: its heart must not
+        if heart is not None:
+            heart.stop()
 
 
 # --- the fleet -----------------------------------------------------------------------------------
@@ -244,22 +274,29 @@ def _check_endpoint(endpoint: str) -> None:
 def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
               options: FleetOptions | None = None, *, work: Work | None = None,
               prepare: Callable[[WorldModel, RowScenario, int], None] | None = None,
-              on_message: Callable[[str, int, Any], None] | None = None) -> FleetResult:
-    """Run ``robots`` robot processes on ``row`` until every plant is finished.
+              on_message: Callable[[str, int, Any], None] | None = None,
+              scheduler: str | None = None) -> FleetResult:
+    """Run ``robots`` robots on ``row`` until every plant is finished.
 
     Args:
-        endpoint: the SPARQL endpoint to share; None starts ``oxigraph serve`` for the run.
+        endpoint: the SPARQL endpoint to share; None starts ``oxigraph serve`` for the run
+            (with ``scheduler``, listening on this machine's address toward the scheduler).
         work: one visit of one plant (default :func:`sim.row.work_plant`); a module-level
-            function, as the robots are spawned processes.
+            function, as the robots are spawned processes or Dask tasks.
         prepare: loads the row's plants into the world model (default
             :func:`sim.row.prepare_row`).
         on_message: called with each robot message (``finished``, ``lost``, ``released``,
             ``reclaimed``, ``error``), the robot's index and its content, as it arrives.
+        scheduler: the address of a Dask scheduler: each robot is a task on a worker of its
+            own instead of a local process (:func:`sim.parallel.robots_on`).
 
     Raises:
-        InputError: fewer than one robot.
-        StoreError: the endpoint does not answer, or the server did not start.
-        HypographError: the robots stopped with plants unfinished (naming a robot's error).
+        InputError: fewer than one robot; a scheduler address Dask cannot read, or a cluster
+            with fewer workers than robots.
+        StoreError: the endpoint does not answer (from here or from a Dask worker), or the
+            server did not start.
+        HypographError: the robots stopped with plants unfinished (naming a robot's error);
+            no Dask scheduler answers.
     """
     if robots < 1:
         raise InputError(f"--robots {robots}: a row needs at least one robot")
@@ -267,52 +304,46 @@ def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
     if options.stale_after < 3 * options.beat:  # else live robots would reclaim each other
         raise InputError(f"--liveness-timeout {options.stale_after}: at least three heartbeats, "
                          f"{3 * options.beat:g} s")
-    if endpoint is None:
-        with OxigraphServer() as server:
-            return run_fleet(row, robots, server.url, options, work=work, prepare=prepare,
-                             on_message=on_message)
-    _check_endpoint(endpoint)
     if prepare is None:
         from sim.row import prepare_row
 
         prepare = prepare_row
-    with WorldModel(endpoint=endpoint) as wm:
-        prepare(wm, row, options.episode)
-        run = start_run(wm, f"row {row.name}, episode {options.episode}, {robots} robot(s)")
-        context = multiprocessing.get_context("spawn")
-        messages = context.Queue()
-        processes = [context.Process(target=robot_main, name=f"robot-{i}",
-                                     args=(i, robots, endpoint, run, row, options, work, messages))
-                     for i in range(1, robots + 1)]
-        started = time.perf_counter()
-        try:
-            for process in processes:
-                process.start()
-            relayed = _relay(processes, messages, started, options.deadline, on_message)
-        finally:  # e.g. interrupted: no robot outlives the run
-            for process in (p for p in processes if p.pid is not None):
-                if process.is_alive():
-                    process.kill()
-                process.join(timeout=10)
-        plants, errors, counts = relayed
-        seconds = time.perf_counter() - started
-        board = ClaimBoard(wm, run)
-        tasks = board.tasks()
-        finished = {t.plant for t in tasks if t.finished}
-        missing = [p.name for p in row.plants if plant_iri(p.name) not in finished]
-        if missing:
-            why = errors[0] if errors else "no robot said why (exit codes " + ", ".join(
-                str(p.exitcode) for p in processes) + ")"
-            raise HypographError(f"the robots stopped with {len(missing)} plant(s) unfinished "
-                                 f"({', '.join(missing)}): {why}")
-        return FleetResult(row, robots, endpoint, run, seconds, plants, tasks,
-                           [p.exitcode for p in processes], errors, wm.quad_count(),
-                           len(wm.graphs()), lost_claims=counts["lost"],
-                           released_claims=counts["released"], reclaims=counts["reclaimed"],
-                           episode=options.episode)
+    with robots_on(scheduler, robots) as fleet, contextlib.ExitStack() as server:
+        if endpoint is None:
+            endpoint = server.enter_context(OxigraphServer(host=fleet.host)).url
+        _check_endpoint(endpoint)
+        unreached = fleet.unreached(endpoint)
+        if unreached:
+            raise StoreError(f"the endpoint {endpoint} does not answer from the Dask worker(s) "
+                             f"{', '.join(unreached)}: give --endpoint a SPARQL server every "
+                             "worker reaches")
+        with WorldModel(endpoint=endpoint) as wm:
+            prepare(wm, row, options.episode)
+            run = start_run(wm, f"row {row.name}, episode {options.episode}, {robots} robot(s)")
+            started = time.perf_counter()
+            for i in range(1, robots + 1):
+                fleet.start(i, robot_main, i, robots, endpoint, run, row, options, work,
+                            fleet.messages, fleet.stop)
+            plants, errors, counts = _relay(fleet, started, options.deadline, on_message)
+            errors += fleet.failures()
+            exits = fleet.exits()
+            seconds = time.perf_counter() - started
+            board = ClaimBoard(wm, run)
+            tasks = board.tasks()
+            finished = {t.plant for t in tasks if t.finished}
+            missing = [p.name for p in row.plants if plant_iri(p.name) not in finished]
+            if missing:
+                why = errors[0] if errors else "no robot said why (exit codes " + ", ".join(
+                    str(code) for code in exits) + ")"
+                raise HypographError(f"the robots stopped with {len(missing)} plant(s) "
+                                     f"unfinished ({', '.join(missing)}): {why}")
+            return FleetResult(row, robots, endpoint, run, seconds, plants, tasks, exits,
+                               errors, wm.quad_count(), len(wm.graphs()),
+                               lost_claims=counts["lost"], released_claims=counts["released"],
+                               reclaims=counts["reclaimed"], episode=options.episode)
 
 
-def _relay(processes: list[Any], messages: Any, started: float, deadline: float | None,
+def _relay(fleet: LocalRobots | DaskRobots, started: float, deadline: float | None,
            on_message: Callable[[str, int, Any], None] | None
            ) -> tuple[list[dict[str, Any]], list[str], dict[str, int]]:
     """Gather the robots' messages until every robot stopped (or ``deadline`` s passed: then
@@ -321,25 +352,26 @@ def _relay(processes: list[Any], messages: Any, started: float, deadline: float 
     plants: list[dict[str, Any]] = []
     errors: list[str] = []
     counts = {"lost": 0, "released": 0, "reclaimed": 0}
+    late = False
     while True:
-        try:
-            kind, index, content = messages.get(timeout=0.2)
-        except queue.Empty:
-            if all(not p.is_alive() for p in processes):
+        stopped = not fleet.running()  # before the take: a message put after is still taken
+        batch = fleet.take(0.2)
+        if not batch:
+            if stopped:
                 return plants, errors, counts
-            if deadline is not None and time.perf_counter() - started > deadline:
-                for process in processes:
-                    process.kill()
+            if not late and deadline is not None and time.perf_counter() - started > deadline:
+                late = True
+                fleet.kill()
                 errors.insert(0, f"the row was not finished within {deadline} s")
-            continue
-        if kind == "finished":
-            plants.append(content)
-        elif kind == "error":
-            errors.append(content)
-        elif kind in counts:
-            counts[kind] += 1
-        if on_message is not None:
-            on_message(kind, index, content)
+        for kind, index, content in batch:
+            if kind == "finished":
+                plants.append(content)
+            elif kind == "error":
+                errors.append(content)
+            elif kind in counts:
+                counts[kind] += 1
+            if on_message is not None:
+                on_message(kind, index, content)
 
 
 def _progress(total: int) -> Callable[[str, int, Any], None]:
@@ -373,7 +405,7 @@ def cmd_row(args: argparse.Namespace) -> int:
     options = FleetOptions(episode=args.episode, width=args.width, planner=args.planner,
                            settle=args.settle, stale_after=args.liveness_timeout)
     result = run_fleet(row, args.robots, args.endpoint, options,
-                       on_message=_progress(len(row.plants)))
+                       on_message=_progress(len(row.plants)), scheduler=args.scheduler)
     report = row_report(result)
     print(json.dumps(report, indent=2) if args.json else format_row_report(report))
     return 0

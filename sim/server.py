@@ -55,22 +55,25 @@ def answers(url: str, timeout: float = 1.0) -> bool:
 
 
 class OxigraphServer:
-    """``oxigraph serve`` on 127.0.0.1, for as long as the ``with`` block runs.
+    """``oxigraph serve`` on 127.0.0.1 (or ``host``), for as long as the ``with`` block runs.
 
     Args:
         location: the store folder; None for a temporary one, removed when the server stops.
         start_timeout: seconds to wait for the server to answer.
         memory: keep the store in the server's memory instead (``location`` is then not used;
             everything is gone when the server stops).
+        host: the address to listen on (another than loopback: robots on other machines
+            reach the server, and so does anyone on that network: it has no access control).
 
     Attributes:
-        url: the endpoint, ``http://127.0.0.1:PORT`` (set once started).
+        url: the endpoint, ``http://HOST:PORT`` (set once started).
         log: the file the server's messages go to.
     """
 
     def __init__(self, location: str | Path | None = None, *, start_timeout: float = 20.0,
-                 memory: bool = False) -> None:
+                 memory: bool = False, host: str = "127.0.0.1") -> None:
         self.memory = memory
+        self.host = host
         self._temporary = tempfile.TemporaryDirectory(prefix="hypograph-oxigraph-") \
             if location is None else None
         folder = Path(self._temporary.name) if self._temporary else Path(location or ".")
@@ -95,9 +98,9 @@ class OxigraphServer:
             self._process = subprocess.Popen(
                 [binary, "serve",
                  *([] if self.memory else ["--location", str(self.location)]),
-                 "--bind", f"127.0.0.1:{port}"],
+                 "--bind", f"{self.host}:{port}"],
                 stdout=subprocess.DEVNULL, stderr=out)
-        self.url = f"http://127.0.0.1:{port}"
+        self.url = f"http://{self.host}:{port}"
         deadline = time.monotonic() + self.start_timeout
         while not answers(self.url):
             if self._process.poll() is not None or time.monotonic() > deadline:

@@ -1,21 +1,39 @@
 """Episodes of an experiment on a Dask cluster (a ``LocalCluster`` of two worker processes) give
-exactly the reports of local worker processes; a scheduler that is not there is one line."""
+exactly the reports of local worker processes; the robots of a row run there as tasks, finish
+every plant once with the conclusions of local robot processes, and a robot whose worker is
+killed has its plant finished by the other; a scheduler that is not there is one line."""
 
 from __future__ import annotations
 
 import json
+import os
+import signal
 import socket
 import subprocess
 import sys
+import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
+from pyoxigraph import NamedNode
 
+from reasoner.cli import main
 from reasoner.errors import HypographError, InputError
 from reasoner.report import Report
+from reasoner.vocabulary import plant_iri
+from reasoner.world_model import WorldModel
+from reasoner.world_model.claims import ClaimBoard
 from sim.experiment import read_episodes, run_experiment
-from sim.parallel import episode_executor
+from sim.fleet import FleetOptions, robot_iri, run_fleet
+from sim.parallel import episode_executor, robots_on
+from sim.row import work_plant
+from sim.row_report import row_report
+from sim.row_scenario import load_row
+from sim.server import free_port
+
+ROW_6 = Path(__file__).resolve().parents[2] / "sim" / "scenarios" / "rows" / "row_6.toml"
 
 distributed = pytest.importorskip("distributed", reason="pip install 'hypograph[cluster]'")
 
@@ -77,3 +95,141 @@ def test_a_bad_address_is_one_line_and_nothing_written(tmp_path: Path) -> None:
     assert not out.exists()
     with pytest.raises(InputError, match="missing port number"), episode_executor(1, "here"):
         pass
+
+
+# --- the robots of a row on the cluster --------------------------------------------------------
+
+_visits: dict[str, int] = {}
+"""The visits of each robot in this process (a Dask worker's, for the robot it runs)."""
+
+
+def _killing_its_worker_on_its_second_plant(wm: WorldModel, row: Any, plant: str, *,
+                                            owner: NamedNode, **options: Any) -> Report:
+    """Robot 1 kills its Dask worker's process (SIGKILL) on its second plant, after its task
+    there started; every other visit is the real one."""
+    _visits[owner.value] = _visits.get(owner.value, 0) + 1
+    if owner.value.endswith("-1") and _visits[owner.value] == 2:
+        wm.start_task(plant, "killed", owner=owner)
+        os.kill(os.getpid(), signal.SIGKILL)
+    return work_plant(wm, row, plant, owner=owner, **options)
+
+
+def _per_plant(report: Report) -> list[tuple[Any, ...]]:
+    """What each plant's visit concluded and how: all but its task's IRI, robot and times."""
+    return [(p["plant"], p["status"], p["outcome"], p["viewpoints"], p["executions"],
+             p["families"], p["conclusions"]) for p in report["plants"]]
+
+
+def test_two_robots_on_the_cluster_finish_every_plant_exactly_once(
+    cluster: str, capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["row", "--scenario", str(ROW_6), "--robots", "2", "--width", "160", "--json",
+                 "--scheduler", cluster]) == 0
+    out, err = capsys.readouterr()
+    report = json.loads(out)
+    assert [p["plant"] for p in report["plants"]] == [p.name for p in load_row(ROW_6).plants]
+    assert all(p["status"] in ("done", "undetermined") and p["task"] for p in report["plants"])
+    writes = report["writes"]
+    assert (writes["tasks"], writes["unfinished_tasks"]) == (6, 0)
+    assert writes["plants_worked_twice"] == writes["plants_not_finished"] == []
+    assert writes["mismatches"] == [] and writes["lost"] == writes["duplicated"] == 0
+    assert [r["exit"] for r in report["per_robot"]] == [0, 0]
+    assert all(r["plants"] >= 1 for r in report["per_robot"]), "both robots worked"
+    assert report["errors"] == []
+    progress = [line for line in err.splitlines() if line.startswith("… [")]
+    assert len(progress) == 6 and progress[-1].startswith("… [6/6] plant ")
+    with distributed.Client(cluster) as client:  # the robots ran there, on kept rigs
+        kept = client.run(lambda: __import__("sim.worker").worker._reusing)
+    assert all(kept.values())
+
+
+def test_robots_on_the_cluster_conclude_what_local_robot_processes_conclude(
+    cluster: str, tmp_path: Path,
+) -> None:
+    """Same seeds, same conclusions per plant. The row's plants are out of each other's reach:
+    a visit with neighbours in view depends on which of them were visited before it (their
+    evidence) and on which visits of them overlap it in time (each writes the plants' current
+    poses in its own robot frame), so on the real row two runs, local or not, can differ."""
+    alone = tmp_path / "row_6_alone.toml"
+    alone.write_text(ROW_6.read_text(encoding="utf-8").replace("[row]\n", "[row]\nreach = 0.1\n"),
+                     encoding="utf-8")
+    row = load_row(alone)
+    assert row.reach == 0.1
+    options = FleetOptions(width=160)
+    local, dask = (row_report(run_fleet(row, 2, None, options, scheduler=where))
+                   for where in (None, cluster))
+    assert {r["exit"] for r in dask["per_robot"]} == {0}
+    assert _per_plant(dask) == _per_plant(local)
+    assert {p["status"] for p in local["plants"]} <= {"done", "undetermined"}
+
+
+def test_a_robot_whose_worker_is_killed_has_its_plant_finished_by_the_other(
+    cluster: str, endpoint: str,
+) -> None:
+    row = load_row(ROW_6)
+    options = FleetOptions(width=160, beat=0.2, stale_after=1.5, deadline=120)
+    result = run_fleet(row, 2, endpoint, options, work=_killing_its_worker_on_its_second_plant,
+                       scheduler=cluster)
+    # the scheduler ran robot 1's task again (its worker died): it stopped at once
+    assert result.exits == [1, 0]
+    assert result.errors == ["robot 1: started again after its first run in this run stopped "
+                             "(a Dask worker lost); it stops, and its plant is reclaimed"]
+    assert result.reclaims == 1
+    killed_robot, other = robot_iri(result.run, 1), robot_iri(result.run, 2)
+    wm = WorldModel(endpoint=endpoint)
+    (killed,) = [t for t in wm.tasks() if t.label == "killed"]
+    assert killed.status == "abandoned"
+    abandonment = wm.abandonment(killed.iri)
+    assert abandonment is not None and abandonment.by == other
+    finished = [t for t in ClaimBoard(wm, result.run).tasks() if t.finished]
+    assert sorted(t.plant.value for t in finished) == sorted(plant_iri(p.name).value
+                                                             for p in row.plants)
+    (redone,) = [t for t in finished if t.plant.value == plant_iri(killed.plant).value]
+    assert redone.robot == other
+    assert any(t.robot == killed_robot for t in finished), "robot 1 finished its first plant"
+    report = row_report(result)  # robot 1's message of its first plant outlived its worker
+    assert report["writes"]["mismatches"] == []
+    assert report["writes"]["lost"] == report["writes"]["duplicated"] == 0
+    assert [r["plants"] for r in report["per_robot"]] == [1, 5]
+
+
+def test_robots_stopped_by_the_deadline_stop_on_their_workers(cluster: str,
+                                                              endpoint: str) -> None:
+    options = FleetOptions(width=160, deadline=0.5)
+    with pytest.raises(HypographError, match=r"unfinished .*: the row was not finished within "
+                                             r"0.5 s"):
+        run_fleet(load_row(ROW_6), 2, endpoint, options, scheduler=cluster)
+    with distributed.Client(cluster) as client:  # a visit under way ends, then no next claim
+        deadline = time.monotonic() + 60
+        while any(client.processing().values()) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert not any(client.processing().values())
+    assert len(WorldModel(endpoint=endpoint).tasks()) < 6
+
+
+def test_a_cluster_with_fewer_workers_than_robots_is_refused(cluster: str) -> None:
+    with pytest.raises(InputError, match=r"^--robots 3: the Dask cluster at tcp://127.0.0.1:\d+ "
+                                         r"has 2 worker\(s\) after 1 s, and each robot needs one "
+                                         r"of its own"), robots_on(cluster, 3, connect_timeout=1):
+        pass
+
+
+def test_an_endpoint_the_workers_do_not_reach_is_named(cluster: str, endpoint: str) -> None:
+    with robots_on(cluster, 2) as robots:
+        assert robots.unreached(endpoint) == []
+        nowhere = f"http://127.0.0.1:{free_port()}"
+        assert len(robots.unreached(nowhere)) == 2
+
+
+@pytest.mark.parametrize(("scheduler", "message"), [
+    ("nowhere://x", "--scheduler 'nowhere://x' is not a Dask scheduler address"),
+    ("here", "--scheduler 'here' is not a Dask scheduler address (missing port number"),
+])
+def test_a_bad_scheduler_of_a_row_is_one_line_and_nothing_written(
+    scheduler: str, message: str, endpoint: str, capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["row", "--scenario", str(ROW_6), "--robots", "2", "--endpoint", endpoint,
+                 "--scheduler", scheduler]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"hypograph: error: {message}") and err.count("\n") == 1
+    assert WorldModel(endpoint=endpoint, load_ontology=False).quad_count() == 0
