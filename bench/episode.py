@@ -12,8 +12,11 @@ queries, rules (clingo decisions) and association (facts, solving, writing the h
 "other" is the rest (ground truth, task records, the report). A second table times the setup
 parts alone, new against reused.
 
-    python bench/episode.py [--episodes 3] [--width 320] [--fresh]   # the tables for the README
-    python bench/episode.py --quick                                  # CI smoke: 1 episode, 2 situations
+    python bench/episode.py [--episodes 3] [--width 320] [--fresh] [--planner paper,infogain]
+    python bench/episode.py --quick       # CI smoke: 1 episode of 2 situations, each planner
+
+Each planner (``--planner``, comma-separated; both by default) gets its own table, on the same
+episodes, and its own median.
 
 Targets: one episode ≤ 5 s wall on 2 cores; the median episode ≤ 0.25 s.
 """
@@ -21,6 +24,7 @@ Targets: one episode ≤ 5 s wall on 2 cores; the median episode ≤ 0.25 s.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -33,6 +37,7 @@ except ImportError:  # run from a checkout without installing
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     from sim.run import run_episode
 
+from reasoner.planning import PLANNERS
 from reasoner.resources import plant_model_path
 from reasoner.validation import model_violations, parse_turtle, require_valid_plant
 from reasoner.vocabulary import plant_base
@@ -47,15 +52,17 @@ MEDIAN_TARGET = 0.25
 WALL_TARGET = 5.0
 
 
-def episode_table(scenarios: list[Path], episodes: int, width: int) -> list[float]:
-    """Print the split per situation (medians of its episodes); return every episode's wall."""
+def episode_table(scenarios: list[Path], episodes: int, width: int, planner: str
+                  ) -> list[float]:
+    """Print the split per situation (medians of its episodes) with ``planner``; return every
+    episode's wall."""
     print("| situation | wall (s) | setup | rig | simulation | perception | queries | rules "
           "| association | other | viewpoints | reasoning share |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     walls: list[float] = []
     for path in scenarios:
         name = load_scenario(path).name
-        reports = [run_episode(path, i, width=width) for i in range(episodes)]
+        reports = [run_episode(path, i, width=width, planner=planner) for i in range(episodes)]
         runs = [r["seconds"] for r in reports]
         med = {k: statistics.median(r[k] for r in runs) for k in ("total", *PARTS)}
         other = med["total"] - sum(med[k] for k in PARTS)
@@ -116,8 +123,15 @@ def main() -> int:
     parser.add_argument("--width", type=int, default=320, help="image width (height = 3/4)")
     parser.add_argument("--fresh", action="store_true",
                         help="a new rig for every episode, as a single run builds")
+    parser.add_argument("--planner", default=",".join(PLANNERS), metavar="P[,P]",
+                        help=f"planner(s), comma-separated: {', '.join(PLANNERS)} (default: both)")
     parser.add_argument("--quick", action="store_true", help="1 episode of 2 situations")
     args = parser.parse_args()
+    planners = [name.strip() for name in args.planner.split(",")]
+    unknown = [name for name in planners if name not in PLANNERS]
+    if unknown or not planners:
+        parser.error(f"--planner {args.planner}: unknown planner "
+                     f"{', '.join(unknown) or '(none)'} (known: {', '.join(PLANNERS)})")
     scenarios = shipped_scenarios()
     episodes = args.episodes
     if args.quick:
@@ -126,16 +140,24 @@ def main() -> int:
     if not args.fresh:
         worker.start()
     mode = "a new rig per episode" if args.fresh else "a worker's rig and plant models reused"
+    load = os.getloadavg()[0]
     print(f"{episodes} episode(s) per situation, {args.width}×{args.width * 3 // 4} images, "
-          f"{mode}\n")
-    walls = episode_table(scenarios, episodes, args.width)
+          f"{mode}; load average {load:.2f} at the start\n")
+    walls = {}
+    for planner in planners:
+        print(f"planner {planner}\n")
+        walls[planner] = episode_table(scenarios, episodes, args.width, planner)
+        print()
     setup_table(scenarios[0], args.width, 3 if args.quick else 10)
-    worst, median = max(walls), statistics.median(walls)
-    print(f"\nmedian episode {median:.2f} s, slowest {worst:.2f} s")
+    print(f"\nload average {os.getloadavg()[0]:.2f} at the end (1 minute)")
+    worst = max(max(w) for w in walls.values())
+    for planner, planner_walls in walls.items():
+        median = statistics.median(planner_walls)
+        print(f"\n{planner}: median episode {median:.2f} s, slowest {max(planner_walls):.2f} s")
+        print(f"{'PASS' if median <= MEDIAN_TARGET else 'FAIL'}: median episode ≤ "
+              f"{MEDIAN_TARGET} s with {planner} (median {median:.2f} s)")
     print(f"{'PASS' if worst <= WALL_TARGET else 'FAIL'}: one episode ≤ {WALL_TARGET:.0f} s wall "
           f"(slowest {worst:.2f} s)")
-    print(f"{'PASS' if median <= MEDIAN_TARGET else 'FAIL'}: median episode ≤ {MEDIAN_TARGET} s "
-          f"(median {median:.2f} s)")
     return 0 if worst <= WALL_TARGET else 1
 
 

@@ -75,12 +75,20 @@ class CameraModel:
             ``(rgb, depth)``: HxWx3 uint8 and HxW metres, 0 where there is no return.
         """
         rgb, buffer, _ = self._render(client, camera_pose, p.ER_NO_SEGMENTATION_MASK)
+        # In place, and standard normals scaled: the same numbers from the same draws as
+        # ``depth + rng.normal(0, 1, shape) * sigma`` and ``rgb + rng.normal(0, noise, shape)``.
         depth = self.far * self.near / (self.far - (self.far - self.near) * buffer)
-        sigma = self.depth_noise[0] + self.depth_noise[1] * depth**2
-        depth = depth + rng.normal(0.0, 1.0, depth.shape) * sigma
+        sigma = depth**2
+        sigma *= self.depth_noise[1]
+        sigma += self.depth_noise[0]
+        noise = rng.standard_normal(depth.shape)
+        noise *= sigma
+        depth += noise
         depth[(depth > self.max_range) | (rng.random(depth.shape) < self.dropout)] = 0.0
-        noisy = rgb.astype(np.float64) + rng.normal(0.0, self.color_noise, rgb.shape)
-        return np.clip(noisy, 0, 255).astype(np.uint8), depth
+        noisy = rng.standard_normal(rgb.shape)
+        noisy *= self.color_noise
+        noisy += rgb
+        return np.clip(noisy, 0, 255, out=noisy).astype(np.uint8), depth
 
     def segmentation(self, client: int, camera_pose: FloatArray) -> npt.NDArray[np.int32]:
         """Body id per pixel (-1 for background) from ``camera_pose``; for tests and scoring."""

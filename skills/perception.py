@@ -90,8 +90,7 @@ class TomatoDetector:
         k = image.intrinsics
         depth = np.where(np.isfinite(image.depth) & (image.depth > c.depth_range[0])
                          & (image.depth < c.depth_range[1]), image.depth, np.nan)
-        smooth = ndimage.median_filter(np.nan_to_num(depth, nan=0.0), size=3)
-        depth = np.where(np.isnan(depth) & (smooth > 0), smooth, depth)
+        depth = fill_holes(depth)
         mask = self.red_mask(image.rgb) & ~_depth_edges(depth, c.depth_edge)
         labels, _ = ndimage.label(mask)
         scale = (k.width * k.height) / (320 * 240)
@@ -219,22 +218,41 @@ def clear_samples(image: RGBDImage, points: FloatArray, clearance: float) -> Boo
     return clear
 
 
+def fill_holes(depth: FloatArray) -> FloatArray:
+    """``depth`` (NaN: no return) with each NaN pixel that most of its 3x3 neighbourhood sees
+    given the median of that neighbourhood, no return counting as 0: what
+    ``where(isnan(depth) & (smooth > 0), smooth, depth)`` gives for ``smooth`` the 3x3 median
+    filter of ``depth`` with NaN as 0 (scipy's ``median_filter``, edges reflected), computed at
+    those pixels only. A median of nine is above 0 exactly when five or more of them are, and
+    most pixels of a frame are not holes, so the full filter (a third of a frame's detection)
+    is not needed."""
+    valid = ~np.isnan(depth)
+    rows, cols = depth.shape
+    counts = np.zeros((rows, cols), dtype=np.uint8)
+    around = np.pad(valid, 1, mode="symmetric").view(np.uint8)
+    for dr in range(3):
+        for dc in range(3):
+            counts += around[dr:dr + rows, dc:dc + cols]
+    r, c = np.nonzero(~valid & (counts >= 5))
+    if r.size == 0:
+        return depth
+    values = np.pad(np.where(valid, depth, 0.0), 1, mode="symmetric")
+    window = np.stack([values[r + dr, c + dc] for dr in range(3) for dc in range(3)], axis=1)
+    filled = depth.copy()
+    filled[r, c] = np.partition(window, 4, axis=1)[:, 4]
+    return filled
+
+
 def _depth_edges(depth: FloatArray, jump: float) -> BoolArray:
     # Mark the far pixel of every neighbouring pair whose depths differ by more than ``jump``;
     # the near object keeps its pixels. NaN (no return) never makes an edge.
     edges = np.zeros(depth.shape, dtype=bool)
     with np.errstate(invalid="ignore"):
-        for axis in (0, 1):
-            a = depth.take(range(depth.shape[axis] - 1), axis=axis)
-            b = depth.take(range(1, depth.shape[axis]), axis=axis)
-            far_b = (b - a) > jump
-            far_a = (a - b) > jump
-            if axis == 0:
-                edges[1:, :] |= far_b
-                edges[:-1, :] |= far_a
-            else:
-                edges[:, 1:] |= far_b
-                edges[:, :-1] |= far_a
+        for a, b, at_a, at_b in ((depth[:-1, :], depth[1:, :], edges[:-1, :], edges[1:, :]),
+                                 (depth[:, :-1], depth[:, 1:], edges[:, :-1], edges[:, 1:])):
+            step = b - a
+            at_b |= step > jump
+            at_a |= -step > jump
     return edges
 
 
@@ -246,9 +264,9 @@ def _split(blob: BoolArray, depth: FloatArray, radius_at_1m: float) -> list[Bool
     if values.size == 0:
         return [blob]
     expected = radius_at_1m / float(np.median(values))
-    distance = ndimage.distance_transform_edt(np.pad(blob, 1))[1:-1, 1:-1]
     if blob.sum() < 1.6 * math.pi * expected**2:
         return [blob]
+    distance = ndimage.distance_transform_edt(np.pad(blob, 1))[1:-1, 1:-1]
     size = max(3, int(expected))
     peaks = (distance == ndimage.maximum_filter(distance, size=size)) & (distance >= 0.45 * expected)
     labels, count = ndimage.label(peaks)
