@@ -13,6 +13,8 @@
 % Input (windows)
 %   known(T, Z)               the current revision knows truss T, measured Z above the stem base.
 %   known_radial(T, R)        optional: and R from the stem axis.
+%   known_tomatoes(T, N)      optional: the detection it was measured by held N tomatoes.
+%   fewest(M)                 optional: the fewest tomatoes a truss of the model carries.
 %   tolerance(Tol)            optional, default 0: the association's measurement tolerance,
 %                             which widens every range it is given.
 %   days(N)                   whole days since that visit (rounded up).
@@ -34,7 +36,9 @@
 %                             again; the slot lies the model's spacing above the top.
 %   instance_radial(T, Lo, Hi)  known T's centre lies [Lo, Hi] from the stem axis: where it was
 %                             measured, +- the slack less the tolerance (which the association
-%                             adds again: in all, the slack). A lowering moves a truss down, not away
+%                             adds again: in all, the slack); +- twice the slack if it was
+%                             measured in part (fewer tomatoes than a truss carries: that centre
+%                             may be off by the slack too). A lowering moves a truss down, not away
 %                             from the stem, so a detection farther off (a truss seen in part
 %                             beside a leaf, its centre towards the part seen) is no
 %                             localisation of that truss, and the task looks for it again.
@@ -59,6 +63,8 @@
 #defined known/2.
 #defined known_radial/2.
 #defined tolerance/1.
+#defined known_tomatoes/2.
+#defined fewest/1.
 #defined days/1.
 #defined lowering/2.
 #defined slack/1.
@@ -86,7 +92,10 @@ instance_spacing(T1, T2, Z2 - Z1 - S, Z2 - Z1 + S) :-
 instance_spacing(T, New, L, H) :- slot(New), top(T, _), sp(L, H).
 
 tol(X) :- X = #max { T : tolerance(T) ; 0 }.
-instance_radial(T, R - S + X, R + S - X) :- known_radial(T, R), slack(S), tol(X).
+in_part(T) :- known_tomatoes(T, N), fewest(M), N < M.
+radial_slack(T, S) :- known_radial(T, _), slack(S), not in_part(T).
+radial_slack(T, 2 * S) :- known_radial(T, _), slack(S), in_part(T).
+instance_radial(T, R - W + X, R + W - X) :- known_radial(T, R), radial_slack(T, W), tol(X).
 
 harvestable(T) :- known(T, _).
 instance_required(T) :- known(T, _).

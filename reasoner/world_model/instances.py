@@ -313,6 +313,15 @@ class Instances(Hypotheses, Measurements, Frames):
         facts += [fact("known_radial", t.iri.value, _mm(r))
                   for t, (_, r) in zip(known, radial, strict=True)]
         facts.append(fact("tolerance", _mm(ASSOCIATION_TOLERANCE)))
+        # how many tomatoes the detection each was measured by held (seen whole or in part), in
+        # the task whose conclusion (conclusion_iri) the revision came from
+        task = NamedNode(revision.conclusion.value.removesuffix("/conclusion"))
+        tomatoes = {d.iri: d.tomatoes for d in self.detections(task)}
+        facts += [fact("known_tomatoes", t.iri.value, tomatoes[t.detection]) for t in known
+                  if t.detection is not None and t.detection in tomatoes]
+        fewest = [t.tomatoes_min for t in model if t.tomatoes_min is not None]
+        if fewest:
+            facts.append(fact("fewest", min(fewest)))
         facts += [fact("model_spacing", _mm(s.z_min), _mm(s.z_max))
                   for s in super().spacings(plant)]
         return facts

@@ -14,6 +14,7 @@ from reasoner.skill_request import SkillRequest
 class FakeTruss:
     position: tuple[float, float, float]
     hidden_from_front: bool = False
+    tomatoes: int = 8
 
 
 @dataclass
@@ -32,7 +33,7 @@ class FakeWorld:
         views = [ViewpointRecord((request.stem_axis[0] - 0.5, 0.0, request.z_low + 0.3 * i),
                                  (request.stem_axis[0], 0.0, request.z_low + 0.3 * i), True)
                  for i in range(n)]
-        seen = [DetectionRecord(t.position, 0.02, 8) for t in self.trusses
+        seen = [DetectionRecord(t.position, 0.02, t.tomatoes) for t in self.trusses
                 if not t.hidden_from_front and request.z_low - 0.1 <= t.position[2] <= request.z_high + 0.1]
         return ExecutionRecord(skill=request.skill.iri, viewpoints=views, detections=seen,
                                events=["completed"], covered=[(request.z_low, request.z_high)])
@@ -49,7 +50,7 @@ class FakeWorld:
                                    events=["unreachable_viewpoint"])
         if top < request.z_high:
             views[-1] = ViewpointRecord(views[-1].position, views[-1].look_at, False, "ik")
-        seen = [DetectionRecord(t.position, 0.02, 8) for t in self.trusses
+        seen = [DetectionRecord(t.position, 0.02, t.tomatoes) for t in self.trusses
                 if abs(t.position[2] - request.target[2]) < 0.25 and t.position[2] <= top + 0.02]
         inside = any(request.z_low <= d.position[2] <= request.z_high for d in seen)
         return ExecutionRecord(skill=request.skill.iri, viewpoints=views, detections=seen,

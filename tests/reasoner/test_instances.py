@@ -118,6 +118,21 @@ def test_a_known_truss_is_looked_for_where_it_was_measured_from_the_stem(
         "truss3": (radial - 0.015, radial + 0.015), "truss4": (0.04, 0.12)}
 
 
+def test_a_known_truss_measured_in_part_is_looked_for_twice_the_slack_from_there(
+        memory_wm: WorldModel) -> None:
+    # truss2 was seen with 5 tomatoes (fewer than the 6 a truss carries): its centre may be off
+    world = _plant(0.36, 0.58, 0.80)
+    world.trusses[1].tomatoes = 5
+    _visit(memory_wm, world, 0)
+    memory_wm.visit_time = FIRST + dt.timedelta(days=3)
+    axis = memory_wm.stem_point(PLANT, 0.0)
+    radial = round(math.dist(axis[:2], (0.87, 0.0)), 3)
+    trusses = {t.name: t for t in memory_wm.trusses(PLANT)}
+    assert (round(trusses["truss2"].radial_min or 0, 3),
+            round(trusses["truss2"].radial_max or 0, 3)) == (radial - 0.05, radial + 0.05)
+    assert round(trusses["truss1"].radial_max or 0, 3) == radial + 0.015
+
+
 def test_a_known_truss_seen_farther_from_the_stem_than_the_slack_is_not_localised(
         memory_wm: WorldModel) -> None:
     # truss2 seen again 5 cm nearer the camera (in part, beside a leaf): not taken for truss2,

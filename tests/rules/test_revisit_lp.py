@@ -53,6 +53,10 @@ def test_known_neighbours_keep_their_measured_gap() -> None:
                  id="where-each-was-measured-from-the-stem-the-slack-less-the-tolerance"),
     pytest.param("known_radial(t1, 80). slack(35).", "instance_radial(t1,45,115)",
                  id="no-tolerance-the-slack-alone"),
+    pytest.param("known_radial(t1, 80). known_radial(t2, 60). known_tomatoes(t1, 5). "
+                 "known_tomatoes(t2, 6). fewest(6). slack(35). tolerance(20).",
+                 "instance_radial(t1,30,130) instance_radial(t2,45,75)",
+                 id="measured-in-part-fewer-tomatoes-than-a-truss-carries-twice-the-slack"),
 ])
 def test_a_known_truss_stays_as_far_from_the_stem_as_it_was(facts: str, expected: str) -> None:
     # a lowering moves a truss down, not away from the stem: a detection farther off (seen in
