@@ -32,6 +32,7 @@ from sim.row import work_plant
 from sim.row_report import row_report
 from sim.row_scenario import load_row
 from sim.server import free_port
+from tests.sim.test_fleet import _failing_on_its_first_plant
 
 ROW_6 = Path(__file__).resolve().parents[2] / "sim" / "scenarios" / "rows" / "row_6.toml"
 
@@ -193,6 +194,25 @@ def test_a_robot_whose_worker_is_killed_has_its_plant_finished_by_the_other(
     assert [r["plants"] for r in report["per_robot"]] == [1, 5]
 
 
+def test_a_robot_that_fails_on_the_cluster_stops_beating_and_the_other_finishes_the_row(
+    cluster: str, endpoint: str,
+) -> None:
+    # its worker lives on: only if the robot's heartbeats stop with it is its plant reclaimed
+    options = FleetOptions(width=160, beat=0.2, stale_after=1.5, deadline=120)
+    report = row_report(run_fleet(load_row(ROW_6), 2, endpoint, options,
+                                  work=_failing_on_its_first_plant, scheduler=cluster))
+    assert report["errors"] == ["robot 1: a simulated fault"]
+    assert [(r["plants"], r["exit"]) for r in report["per_robot"]] == [(0, 1), (6, 0)]
+    assert report["claims"]["reclaimed"] == 1
+    assert report["writes"]["lost"] == report["writes"]["duplicated"] == 0
+
+
+def _executing(dask_worker: Any) -> int:
+    """The tasks a Dask worker's threads run (a cancelled task runs on until it returns)."""
+    count: int = dask_worker.state.executing_count
+    return count
+
+
 def test_robots_stopped_by_the_deadline_stop_on_their_workers(cluster: str,
                                                               endpoint: str) -> None:
     options = FleetOptions(width=160, deadline=0.5)
@@ -201,10 +221,10 @@ def test_robots_stopped_by_the_deadline_stop_on_their_workers(cluster: str,
         run_fleet(load_row(ROW_6), 2, endpoint, options, scheduler=cluster)
     with distributed.Client(cluster) as client:  # a visit under way ends, then no next claim
         deadline = time.monotonic() + 60
-        while any(client.processing().values()) and time.monotonic() < deadline:
+        while any(client.run(_executing).values()) and time.monotonic() < deadline:
             time.sleep(0.2)
-        assert not any(client.processing().values())
-    assert len(WorldModel(endpoint=endpoint).tasks()) < 6
+        assert not any(client.run(_executing).values())
+    assert len(WorldModel(endpoint=endpoint).tasks()) < 6, "they stopped before the row's end"
 
 
 def test_a_cluster_with_fewer_workers_than_robots_is_refused(cluster: str) -> None:
