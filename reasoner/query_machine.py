@@ -215,17 +215,11 @@ class QueryMachine:
     def decision_facts(self, task: NamedNode) -> list[Fact]:
         """The facts of one decision, all from world-model queries."""
         facts = list(self.prior_facts())
-        wm = self.wm
-        graphs = wm.task_graphs(task)
-        # independent reads, sent at once to a remote endpoint (one round trip instead of five)
-        executed = wm.submit(lambda: wm.executed_skills(task, graphs=graphs))
-        detected = wm.submit(lambda: wm.detected(task, graphs=graphs))
-        family = wm.submit(lambda: wm.current_family(task))
-        states = wm.submit(lambda: wm.family_state(task))
-        regions = wm.submit(lambda: wm.looked_regions(task, graphs=graphs))
-        facts += [fact("executed", s.value) for s in executed.result()]
-        facts += [fact("detected", d.value) for d in detected.result()]
-        current = family.result()
+        reads = self.wm.decision_reads(task)  # one request to an endpoint
+        graphs = reads.graphs
+        facts += [fact("executed", s.value) for s in reads.executed]
+        facts += [fact("detected", d.value) for d in reads.detected]
+        current = reads.family
         self._family = None if current is None else current.iri
         if current is not None:
             facts.append(fact("current", current.iri.value))
@@ -234,7 +228,7 @@ class QueryMachine:
                 facts.append(fact("incomplete", current.iri.value, constant(current.incomplete)))
         predicted = []
         matched: dict[NamedNode, NamedNode] = {}
-        for h in states.result():
+        for h in reads.states:
             facts.append(fact("hypothesis", h.iri.value, h.family.value))
             facts += [fact("assoc", h.iri.value, d.value, t.value)
                       for d, t in h.associations.items()]
@@ -247,7 +241,7 @@ class QueryMachine:
         self._matched = set(matched)
         if self.planner == "infogain" and self.look_options is not None and (predicted or matched):
             facts += self._option_facts(task, graphs, predicted, matched)
-        for r in regions.result():
+        for r in reads.regions:
             self._regions[r.iri.value] = r
             facts.append(fact("looked", r.iri.value, mm(r.z_min), mm(r.z_max)))
             if r.views:

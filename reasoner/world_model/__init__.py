@@ -16,6 +16,7 @@ The class is put together from one part per kind of named graph:
 * :mod:`~reasoner.world_model.neighbours` — in a row, evidence about the neighbouring plants;
 * :mod:`~reasoner.world_model.instances` — the instance graphs: what each plant is known to
   have after the visits that concluded, revised, never overwritten;
+* :mod:`~reasoner.world_model.decision` — what one decision reads, in one request to an endpoint;
 
 and :mod:`~reasoner.world_model.terms` reads values out of query rows for all of them. Each
 write-side module builds its quads in pure functions (``execution_quads``, ``family_quads``, …)
@@ -33,6 +34,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from reasoner.errors import InputError, StoreError
+from reasoner.world_model.decision import Decisions
 from reasoner.world_model.instances import Instances
 from reasoner.world_model.neighbours import Neighbours
 from reasoner.world_model.session import DEFAULT_QUERY_TIMEOUT, open_backend, query_text
@@ -40,7 +42,7 @@ from reasoner.world_model.session import DEFAULT_QUERY_TIMEOUT, open_backend, qu
 __all__ = ["DEFAULT_QUERY_TIMEOUT", "WorldModel", "open_world_model", "query_text"]
 
 
-class WorldModel(Neighbours, Instances):
+class WorldModel(Decisions, Neighbours, Instances):
     """A named-graph world model over pyoxigraph or a SPARQL endpoint.
 
     Args:

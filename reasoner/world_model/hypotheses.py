@@ -19,6 +19,7 @@ from collections.abc import Mapping, Sequence
 from pyoxigraph import Literal, NamedNode, Quad
 
 from reasoner.records import FamilyInfo, HypothesisInfo, HypothesisRecord, HypothesisState
+from reasoner.store import Row
 from reasoner.vocabulary import (
     HG,
     HYPOTHESIS_INDEX_GRAPH,
@@ -186,6 +187,33 @@ def decision_quads(
     return q
 
 
+def family_info(rows: Sequence[Row]) -> FamilyInfo | None:
+    """The current family in the rows of ``select_family_inputs`` (newest family first, its
+    inputs in order), or None if there are none."""
+    if not rows:
+        return None
+    family = node(rows[0], "family")
+    inputs = (optional_node(r, "input") for r in rows if node(r, "family") == family)
+    return FamilyInfo(family, integer(rows[0], "sequence"),
+                      tuple(x for x in inputs if x is not None),
+                      text(rows[0], "incomplete") if "incomplete" in rows[0] else None)
+
+
+def hypothesis_states(current: Sequence[Row], rows: Sequence[Row]) -> list[HypothesisState]:
+    """The hypotheses of the rows of ``select_current_family`` with what the rows of
+    ``select_family_state`` say about them, ordered by IRI."""
+    states = {node(r, "hypothesis").value: HypothesisState(node(r, "hypothesis"),
+                                                           node(r, "family"))
+              for r in current}
+    for r in rows:
+        state = states[node(r, "hypothesis").value]
+        if "detection" in r:
+            state.associations[node(r, "detection")] = node(r, "truss")
+        else:
+            state.predicted[node(r, "predicted")] = (real(r, "zMin"), real(r, "zMax"))
+    return sorted(states.values(), key=lambda s: s.iri.value)
+
+
 class Hypotheses(Session):
     """The hypothesis graphs and the hypothesis index graph."""
 
@@ -223,15 +251,8 @@ class Hypotheses(Session):
     def current_family(self, task: NamedNode) -> FamilyInfo | None:
         """The current family of ``task`` (the newest, which no newer family revises) and what
         it was derived from, or None before the first association."""
-        rows = self.select("select_family_inputs", {"task": task},
-                           default_graph=[HYPOTHESIS_INDEX_GRAPH])
-        if not rows:
-            return None
-        family = node(rows[0], "family")
-        inputs = (optional_node(r, "input") for r in rows if node(r, "family") == family)
-        return FamilyInfo(family, integer(rows[0], "sequence"),
-                          tuple(x for x in inputs if x is not None),
-                          text(rows[0], "incomplete") if "incomplete" in rows[0] else None)
+        return family_info(self.select("select_family_inputs", {"task": task},
+                                       default_graph=[HYPOTHESIS_INDEX_GRAPH]))
 
     def reasoning_bounds(self) -> tuple[int | None, float | None]:
         """The bounds on hypothesis generation the world model configures, if it does:
@@ -251,18 +272,8 @@ class Hypotheses(Session):
                               default_graph=[HYPOTHESIS_INDEX_GRAPH])
         if not current:
             return []
-        states = {node(r, "hypothesis").value: HypothesisState(node(r, "hypothesis"),
-                                                               node(r, "family"))
-                  for r in current}
-        graphs = [s.iri for s in states.values()]
-        rows = self.select("select_family_state", named_graphs=graphs)
-        for r in rows:
-            state = states[node(r, "hypothesis").value]
-            if "detection" in r:
-                state.associations[node(r, "detection")] = node(r, "truss")
-            else:
-                state.predicted[node(r, "predicted")] = (real(r, "zMin"), real(r, "zMax"))
-        return sorted(states.values(), key=lambda s: s.iri.value)
+        graphs = list(dict.fromkeys(node(r, "hypothesis") for r in current))
+        return hypothesis_states(current, self.select("select_family_state", named_graphs=graphs))
 
     def associations(self, hypothesis: NamedNode) -> dict[NamedNode, NamedNode]:
         """Which objects are detected according to ``hypothesis``: detection → model object."""

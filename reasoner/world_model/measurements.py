@@ -246,6 +246,13 @@ def execution_quads(
     return q
 
 
+def looked_region(r: Row) -> LookedRegion:
+    """A region of a targeted look, from a row of ``select_looked_regions``."""
+    return LookedRegion(node(r, "region"), node(r, "execution"), real(r, "zMin"), real(r, "zMax"),
+                        flag(r, "empty"), text(r, "views") if "views" in r else "",
+                        optional_node(r, "confirms"))
+
+
 class Measurements(PriorGraphs):
     """Tasks in the index graph, and one measurement graph per skill execution.
 
@@ -406,9 +413,4 @@ class Measurements(PriorGraphs):
     def looked_regions(self, task: NamedNode, *, graphs: Sequence[NamedNode] | None = None
                        ) -> list[LookedRegion]:
         """The regions targeted looks of ``task`` covered (plant frame heights)."""
-        rows = self._task_select("select_looked_regions", task, graphs)
-        return [LookedRegion(node(r, "region"), node(r, "execution"), real(r, "zMin"),
-                             real(r, "zMax"), flag(r, "empty"),
-                             text(r, "views") if "views" in r else "",
-                             optional_node(r, "confirms"))
-                for r in rows]
+        return [looked_region(r) for r in self._task_select("select_looked_regions", task, graphs)]

@@ -8,12 +8,11 @@ classes beside it add what each kind of named graph holds.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
+from collections.abc import Mapping, Sequence
 from functools import cache
 from pathlib import Path
 from types import TracebackType
-from typing import Self, TypeVar
+from typing import Self
 
 import pyoxigraph as ox
 from pyoxigraph import NamedNode, Quad
@@ -23,12 +22,6 @@ from reasoner.resources import queries_dir
 from reasoner.store import Backend, LocalStore, RemoteStore, Row, Term
 from reasoner.vocabulary import PREFIXES
 from reasoner.world_model.terms import integer
-
-_T = TypeVar("_T")
-
-READERS = 6
-"""Reads of one decision sent to a remote endpoint at once, each on its own kept connection
-(:meth:`Session.submit`): a decision's independent reads then cost about one round trip, not six."""
 
 
 @cache
@@ -66,7 +59,6 @@ class Session:
         self._backend = backend
         self._counters: dict[tuple[str, str], int] = {}
         self.query_timeout: float | None = DEFAULT_QUERY_TIMEOUT
-        self._readers: ThreadPoolExecutor | None = None
 
     def __enter__(self) -> Self:
         return self
@@ -81,28 +73,12 @@ class Session:
 
     def close(self) -> None:
         """Flush and release the store."""
-        if self._readers is not None:
-            self._readers.shutdown()
-            self._readers = None
         self._backend.close()
 
-    def submit(self, read: Callable[[], _T]) -> Future[_T]:
-        """Start ``read`` (reads only, no writes) and return its future result.
-
-        On a remote endpoint the reads submitted together run at once, on up to ``READERS``
-        threads, each with its own kept connection, so independent queries overlap their round
-        trips; on an embedded store, where a query costs no round trip, ``read`` runs now.
-        """
-        if not isinstance(self._backend, RemoteStore):
-            done: Future[_T] = Future()
-            try:
-                done.set_result(read())
-            except BaseException as error:  # re-raised by result(), in the caller's order
-                done.set_exception(error)
-            return done
-        if self._readers is None:
-            self._readers = ThreadPoolExecutor(READERS, thread_name_prefix="world-model read")
-        return self._readers.submit(read)
+    @property
+    def remote(self) -> bool:
+        """Whether the store is a SPARQL endpoint, where every query costs a round trip."""
+        return isinstance(self._backend, RemoteStore)
 
     # --- reading ------------------------------------------------------------------------
 
