@@ -58,7 +58,7 @@ DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_dete
                     "select_looked_regions")
 SHOWN = ("refuted", "concluded", "associate", "done", "done_with", "undetermined", "continue",
          "next", "no_consistent", "cut_short", "chosen", "views", "score", "confirm", "weak", "unconfirmed",
-         "harvested", "scan_windows", "disputed")
+         "harvested", "scan_windows", "disputed", "one_side")
 """The atoms of ``decide.lp`` a decision record keeps (the rest follow from them)."""
 
 
@@ -406,6 +406,8 @@ class QueryMachine:
             lo, hi = targets[(str(h), str(t))]
             request = look_request(self.wm, self.plant, self._skill(s), NamedNode(str(t)),
                                    (lo / 1000.0, hi / 1000.0), NamedNode(str(h)))
+            if (str(h), str(t)) in {(str(a), str(b)) for a, b in d.get("one_side", 2)}:
+                request = self._one_side(request, d, (str(h), str(t)))
         else:
             raise RuleError("rules/decide.lp continues the task but chose no skill to run next")
         views = d.get("views", 1)
@@ -415,6 +417,18 @@ class QueryMachine:
         if option is None:
             raise RuleError(f"the rules chose the viewpoints {views[0][0]}, which no look offered")
         return dataclasses.replace(request, azimuths=option.azimuths, views=option.name)
+
+    def _one_side(self, request: SkillRequest, d: _Decision,
+                  look: tuple[str, str]) -> SkillRequest:
+        """A look from one side (``skill_plan.lp``: ``one_side/2``): the first side the look
+        offers that ``look``'s hypothesis has not looked at its truss from (``looked_from/3``)."""
+        if self.look_options is None:
+            return request
+        used = {str(v) for h, t, v in d.get("looked_from", 3) if (str(h), str(t)) == look}
+        for option in self.look_options(request):
+            if option.name.startswith("side(") and option.name not in used:
+                return dataclasses.replace(request, azimuths=option.azimuths, views=option.name)
+        return request
 
     def reobservations(
         self, task: NamedNode, record: ExecutionRecord, confirms: NamedNode | None = None

@@ -39,6 +39,13 @@
 %   next(S, H, T)             or, with no scan planned, the planned look at the lowest missing
 %                             truss (by rank; ties: the first hypothesis, then skill, by name).
 %   skill_left                some plan exists (a look: only when this file chooses the look).
+%   one_side(H, T)            the look next/3 chose, at a known truss T of a revisited plant
+%                             (paper planner), is made from one side, one it was not looked at
+%                             from yet (looked_from/3: the query machine picks the first such
+%                             side the look offers): measured over the shipped revisits, every
+%                             look that found a known truss found it from either side alone; one
+%                             that sees nothing from one side is no evidence alone, and the
+%                             other side is looked from next (the task then has both).
 %   scan_windows              a region scan covers only the trusses' height windows, not the
 %                             whole region: the information-gain planner's knowledge-driven scan,
 %                             and on a revisited plant, whose trusses' windows are narrow.
@@ -82,6 +89,7 @@ next(S) :- plan(S), not scan_later(S).
 look_later(S, H, T) :-
     plan(S, H, T), truss(T, R), plan(S2, H2, T2), truss(T2, R2), (R2, H2, S2) < (R, H, S).
 next(S, H, T) :- plan(S, H, T), not look_later(S, H, T), not plan(_), not by_gain.
+one_side(H, T) :- next(_, H, T), harvestable(T), not by_gain.
 
 #show plan/1.
 #show plan/3.
@@ -90,3 +98,4 @@ next(S, H, T) :- plan(S, H, T), not look_later(S, H, T), not plan(_), not by_gai
 #show next/3.
 #show skill_left/0.
 #show scan_windows/0.
+#show one_side/2.

@@ -15,7 +15,7 @@ from reasoner.errors import ValidationError
 from reasoner.query_machine import QueryMachine, TaskOutcome
 from reasoner.records import DetectionRecord, ExecutionRecord, HypothesisRecord
 from reasoner.report import format_body, task_report
-from reasoner.skill_request import scan_request
+from reasoner.skill_request import LookOption, SkillRequest, scan_request
 from reasoner.validation import shacl_violations
 from reasoner.vocabulary import instance_graph, local_name, plant_base, plant_iri
 from reasoner.world_model import WorldModel
@@ -144,6 +144,32 @@ def test_a_known_truss_seen_farther_from_the_stem_than_the_slack_is_not_localise
     assert outcome.status == "undetermined"
     assert revision.revision is None
     assert world.calls == ["scan", "look_around"]
+
+
+def _sides(request: SkillRequest) -> list[LookOption]:
+    return [LookOption("arc", (-0.87, 0.87), (), (0.0, 2.0)),
+            LookOption("side(-50)", (-0.87,), (), (0.0, 2.0)),
+            LookOption("side(50)", (0.87,), (), (0.0, 2.0))]
+
+
+def test_a_known_truss_behind_a_leaf_is_looked_for_from_one_side(memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    world = _plant(0.32, 0.54, 0.76, hidden=1)
+    executors = world.executors()
+    look = executors["look_around"]
+    views: list[str | None] = []
+
+    def recorded(request: SkillRequest) -> object:
+        views.append(request.views)
+        return look(request)  # type: ignore[operator]
+
+    executors["look_around"] = recorded
+    memory_wm.visit_time = FIRST + dt.timedelta(days=3)
+    task = memory_wm.start_task(PLANT)
+    outcome = QueryMachine(memory_wm, PLANT, executors,  # type: ignore[arg-type]
+                           look_options=_sides).run(task)
+    assert outcome.status == "done"
+    assert views == ["side(-50)"]
 
 
 def test_an_undetermined_visit_writes_no_revision(memory_wm: WorldModel) -> None:

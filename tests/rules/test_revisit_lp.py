@@ -163,3 +163,19 @@ def test_the_association_may_leave_a_harvestable_truss_missing_where_a_look_saw_
 def test_which_scan_covers_only_the_windows(facts: str, expected: str) -> None:
     base = "skill(a). capability(a, region_scan). truss(t1, 1). required(t1). "
     assert answers(run("skill_plan", None, base + facts), "scan_windows") == {answer(expected)}
+
+
+LOOK_FOR_T1 = ("skill(b). capability(b, targeted_look). truss(t1, 1). truss(t2, 2). required(t1). "
+               "required(t2). executed(a). possible(h1). assoc(h1, d2, t2). missing(h1, t1). "
+               "predicted(h1, t1, 250, 330). ")
+
+
+@pytest.mark.parametrize(("facts", "expected"), [
+    pytest.param("harvestable(t1). harvestable(t2). planner(paper).", "one_side(h1,t1)",
+                 id="a-known-truss-is-looked-for-from-one-side-at-a-time"),
+    pytest.param("planner(paper).", "", id="a-model-truss-from-all-around-as-algorithm-2"),
+    pytest.param("harvestable(t1). harvestable(t2). planner(infogain). in_table.", "",
+                 id="the-information-gain-planner-chooses-its-own-viewpoints"),
+])
+def test_a_look_at_a_known_truss_is_one_sided(facts: str, expected: str) -> None:
+    assert answers(run("skill_plan", None, LOOK_FOR_T1 + facts), "one_side") == {answer(expected)}
