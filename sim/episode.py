@@ -197,15 +197,17 @@ def truss_tomatoes(
 
 
 def _separate(points: npt.NDArray[np.float64], radii: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    # A few relaxation sweeps so no two spheres overlap by more than 2 mm.
+    # A few relaxation sweeps so no two spheres overlap by more than 2 mm. (The distance is the
+    # square root of the dot product, as ``np.linalg.norm`` takes it, without its checks.)
     points = points.copy()
+    sizes = [float(r) for r in radii]
     for _ in range(30):
         moved = False
         for i in range(len(points)):
             for j in range(i + 1, len(points)):
                 delta = points[j] - points[i]
-                distance = float(np.linalg.norm(delta))
-                overlap = radii[i] + radii[j] - 0.002 - distance
+                distance = math.sqrt(delta.dot(delta))
+                overlap = sizes[i] + sizes[j] - 0.002 - distance
                 if overlap > 0:
                     direction = delta / distance if distance > 1e-9 else np.array([0.0, 0.0, 1.0])
                     points[i] -= direction * overlap / 2
