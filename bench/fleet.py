@@ -108,11 +108,24 @@ def main(argv: list[str] | None = None) -> int:
                   f"target {TARGET_RATIO}x on 2 cores)")
     for robots in counts:
         if ("dask", robots) in throughput:
-            same = outcomes["dask", robots] == outcomes["local", robots]
             speed = throughput["dask", robots] / throughput["local", robots]
-            print(f"{robots} robot(s), Dask against local: {speed:.2f}x the throughput; outcomes "
-                  f"per plant {'the same' if same else 'different'} (status, outcome, viewpoints)")
+            print(f"{robots} robot(s), Dask against local: {speed:.2f}x the throughput; "
+                  + _differences(outcomes["local", robots] | outcomes["dask", robots]))
     return 0 if clean else 1
+
+
+def _differences(runs: set[tuple[Any, ...]]) -> str:
+    """Which plants' (status, outcome, viewpoints) differ between runs, and how."""
+    seen: dict[str, set[tuple[Any, ...]]] = {}
+    for run in runs:
+        for plant, *result in run:
+            seen.setdefault(plant, set()).add(tuple(result))
+    differ = {plant: results for plant, results in seen.items() if len(results) > 1}
+    if not differ:
+        return "every plant's status, outcome and viewpoints the same in every run"
+    return "differing between runs: " + "; ".join(
+        f"{plant} " + " or ".join("/".join(map(str, r)) for r in sorted(results, key=str))
+        for plant, results in sorted(differ.items()))
 
 
 def _runs(row: RowScenario, options: FleetOptions, counts: list[int],

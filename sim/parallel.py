@@ -264,8 +264,10 @@ class DaskRobots:
         self._client.cancel(self._futures)
 
     def close(self) -> None:
+        """Stop robots still running, and release the run's queue on the scheduler."""
         if self.running():
             self.kill()
+        self.messages.close()
 
 
 @contextmanager
