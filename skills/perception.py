@@ -227,17 +227,18 @@ def fill_holes(depth: FloatArray) -> FloatArray:
     most pixels of a frame are not holes, so the full filter (a third of a frame's detection)
     is not needed."""
     valid = ~np.isnan(depth)
-    rows, cols = depth.shape
-    counts = np.zeros((rows, cols), dtype=np.uint8)
-    around = np.pad(valid, 1, mode="symmetric").view(np.uint8)
-    for dr in range(3):
-        for dc in range(3):
-            counts += around[dr:dr + rows, dc:dc + cols]
+    # how many of each pixel's 3x3 neighbourhood see, by rows then by columns; beyond the edge
+    # the edge pixel repeats, as scipy's reflection gives for a 3x3 window
+    around = np.pad(valid.view(np.uint8), 1, mode="edge")
+    by_rows = around[:-2] + around[1:-1] + around[2:]
+    counts = by_rows[:, :-2] + by_rows[:, 1:-1] + by_rows[:, 2:]
     r, c = np.nonzero(~valid & (counts >= 5))
     if r.size == 0:
         return depth
-    values = np.pad(np.where(valid, depth, 0.0), 1, mode="symmetric")
-    window = np.stack([values[r + dr, c + dc] for dr in range(3) for dc in range(3)], axis=1)
+    rows, cols = depth.shape
+    near_r = np.clip(r[:, None] + np.array([-1, -1, -1, 0, 0, 0, 1, 1, 1]), 0, rows - 1)
+    near_c = np.clip(c[:, None] + np.array([-1, 0, 1, -1, 0, 1, -1, 0, 1]), 0, cols - 1)
+    window = np.nan_to_num(depth[near_r, near_c], nan=0.0)
     filled = depth.copy()
     filled[r, c] = np.partition(window, 4, axis=1)[:, 4]
     return filled
