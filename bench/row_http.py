@@ -17,15 +17,18 @@ What it measures (the target: decision latency over HTTP ≤ 5 ms p95 at 1,000 p
   ``POST /store?graph=IRI`` with N-Triples), never quad by quad.
 * Decision latency over HTTP: for a random plant, exactly the queries the query machine runs
   for one decision (``QueryMachine.decision_facts`` on a ``WorldModel(endpoint=…)``, its
-  once-per-task prior facts already read), timed end to end: median and p95, and per query.
-  The same decisions on the embedded store that was built are interleaved with them, so the
-  HTTP overhead is the difference under the same background load.
+  once-per-task prior facts already read; on an endpoint one query, ``select_decision.rq``),
+  timed end to end: median and p95, and per query. The same decisions on the embedded store
+  that was built (seven queries) are interleaved with them, so the HTTP overhead is the
+  difference under the same background load; the facts of both are checked to be the same.
+* Rows of several sizes (default 100 and 1,000 plants), each on a fresh server: a decision's
+  work is keyed by its task, so its latency should not grow with the row.
 
 Run from the repository root::
 
-    python bench/row_http.py                     # 1,000 plants, bulk load, 1,000 decisions
+    python bench/row_http.py                     # 100 and 1,000 plants, 1,000 decisions each
     python bench/row_http.py --quick             # 50 plants, 100 decisions (CI smoke, < 30 s)
-    python bench/row_http.py --plants 1000 --load gsp
+    python bench/row_http.py --plants 1000 --load gsp --server memory
     python bench/row_http.py --markdown bench/ROW_HTTP_RESULTS.md   # also write the table
 """
 
@@ -65,7 +68,7 @@ from reasoner.world_model import WorldModel
 from sim.server import OxigraphServer
 
 TARGET_P95_MS = 5.0
-FULL_PLANTS = 1_000
+FULL_PLANTS = (100, 1_000)
 QUICK_PLANTS = 50
 
 
@@ -226,40 +229,57 @@ def run(plants_n: int, how: str, repeat: int, seed: int, server: str = "disk") -
 # --- reporting and the command line -----------------------------------------------------------
 
 
-def report(r: dict[str, Any]) -> str:
-    """The tables of one run and its PASS/FAIL line."""
-    h, e = r["http"], r["embedded"]
+def report(results: Sequence[dict[str, Any]]) -> str:
+    """The tables of one run (a row per size) and its PASS/FAIL line (at the largest row)."""
+    first, last = results[0], results[-1]
+    on = "in memory" if first["server"] == "memory" else "on disk"
     lines = [
         f"Decision latency over HTTP on `oxigraph serve` ({MODEL}, every task concluded; commit "
         f"{source_version()}; pyoxigraph {ox.__version__}, Python {platform.python_version()}, "
-        f"{platform.machine()}, {os.cpu_count()} CPUs; load avg {r['loadavg']:.1f}; the server's "
-        f"store {'in memory' if r['server'] == 'memory' else 'on disk'})",
+        f"{platform.machine()}, {os.cpu_count()} CPUs; the server's store {on}; load avg: the "
+        "machine's at the end of each size)",
         "",
         "| plants | quads | graphs | load | requests | load (s) | HTTP median (ms) | HTTP p95 (ms) "
-        "| embedded median (ms) | embedded p95 (ms) | decisions |",
-        "|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|",
-        f"| {r['plants']:,} | {r['quads']:,} | {r['graphs']:,} | {r['load']} | {r['requests']:,} "
-        f"| {r['load_s']:.2f} | {h['median_ms']:.3f} | {h['p95_ms']:.3f} | {e['median_ms']:.3f} "
-        f"| {e['p95_ms']:.3f} | {h['repeats']} |",
-        "",
-        "Per query (median ms per call; calls per decision):",
-        "",
-        "| query | calls | HTTP | embedded |",
-        "|---|---:|---:|---:|",
+        "| embedded median (ms) | embedded p95 (ms) | ASK {} (ms) | decisions | load avg |",
+        "|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for name, calls in h["calls"].items():
-        lines.append(f"| {name} | {calls} | {h['per_query_ms'][name]:.3f} | "
-                     f"{e['per_query_ms'].get(name, float('nan')):.3f} |")
-    calls = sum(h["calls"].values())
-    lines += ["", f"A request that evaluates nothing (`ASK {{}}`) takes {r['floor_ms']:.3f} ms over "
-              f"HTTP (median): the fixed cost of a request, {calls * r['floor_ms']:.2f} ms for the "
-              f"{calls} queries of a decision; the rest of the difference to the embedded store "
-              f"is the server's evaluation on its {'in-memory' if r['server'] == 'memory' else 'on-disk'} "
-              "store and the results written and read as JSON."]
-    passed = h["p95_ms"] <= TARGET_P95_MS
+    for r in results:
+        h, e = r["http"], r["embedded"]
+        lines.append(
+            f"| {r['plants']:,} | {r['quads']:,} | {r['graphs']:,} | {r['load']} "
+            f"| {r['requests']:,} | {r['load_s']:.2f} | {h['median_ms']:.3f} | {h['p95_ms']:.3f} "
+            f"| {e['median_ms']:.3f} | {e['p95_ms']:.3f} | {r['floor_ms']:.3f} | {h['repeats']} "
+            f"| {r['loadavg']:.1f} |")
+    for store in ("http", "embedded"):
+        lines += ["", f"Per query {'over HTTP' if store == 'http' else 'on the embedded store'} "
+                  "(median ms per call; calls per decision):", "",
+                  "| query | calls | " + " | ".join(f"{r['plants']:,} plants" for r in results)
+                  + " |", "|---|---:|" + "---:|" * len(results)]
+        for name, calls in last[store]["calls"].items():
+            cells = " | ".join(f"{r[store]['per_query_ms'].get(name, float('nan')):.3f}"
+                               for r in results)
+            lines.append(f"| {name} | {calls} | {cells} |")
+    lines += ["", "`ASK {}` is a request that evaluates nothing: the fixed cost of one request; "
+              "the rest of the difference to the embedded store is the server's work on its "
+              f"{'in-memory' if first['server'] == 'memory' else 'on-disk'} store (parsing and "
+              "planning the query, evaluating it, writing the results as JSON) and the client's "
+              "reading of them."]
+    passed = last["http"]["p95_ms"] <= TARGET_P95_MS
     lines += ["", f"{'PASS' if passed else 'FAIL'}: decision over HTTP ≤ {TARGET_P95_MS} ms p95 at "
-              f"{r['plants']:,} plants: {h['p95_ms']:.3f} ms"]
+              f"{last['plants']:,} plants: {last['http']['p95_ms']:.3f} ms"]
     return "\n".join(lines)
+
+
+def sizes(text: str) -> list[int]:
+    """``--plants``: one size or several, comma-separated, each a positive integer."""
+    try:
+        found = [int(part) for part in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a size or sizes like 100,1000"
+                                         ) from None
+    if not found or min(found) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: every size must be positive")
+    return found
 
 
 def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
@@ -268,7 +288,9 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
         "row of plants whose tasks are all finished.")
     parser.add_argument("--quick", action="store_true",
                         help=f"{QUICK_PLANTS} plants, 100 decisions (a smoke run)")
-    parser.add_argument("--plants", type=int, help=f"plants in the row (default {FULL_PLANTS:,})")
+    parser.add_argument("--plants", type=sizes, help="plants in the row, or several sizes "
+                        f"comma-separated, each on a fresh server (default {FULL_PLANTS[0]},"
+                        f"{FULL_PLANTS[1]})")
     parser.add_argument("--load", choices=("bulk", "gsp"), default="bulk",
                         help="bulk: the whole dataset in one POST to /store (default); gsp: one "
                         "Graph Store Protocol POST per named graph")
@@ -280,23 +302,23 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser.add_argument("--markdown", type=Path, help="also write the report to this file")
     parser.add_argument("--check", action="store_true", help="exit 1 if the target fails")
     args = parser.parse_args(argv)
-    args.plants = args.plants or (QUICK_PLANTS if args.quick else FULL_PLANTS)
+    args.plants = args.plants or ([QUICK_PLANTS] if args.quick else list(FULL_PLANTS))
     args.repeat = args.repeat or (100 if args.quick else 1000)
-    if args.plants < 1 or args.repeat < 1:
-        parser.error("--plants and --repeat must be positive")
+    if args.repeat < 1:
+        parser.error("--repeat must be positive")
     return args
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(argv)
     started = time.perf_counter()
-    result = run(args.plants, args.load, args.repeat, args.seed, args.server)
-    text = report(result) + f"\n\n({result['build_s']:.0f} s to build the row, " \
-        f"{time.perf_counter() - started:.0f} s in all)"
+    results = [run(n, args.load, args.repeat, args.seed, args.server) for n in args.plants]
+    text = report(results) + f"\n\n({sum(r['build_s'] for r in results):.0f} s to build the " \
+        f"rows, {time.perf_counter() - started:.0f} s in all)"
     print(text)
     if args.markdown:
         args.markdown.write_text(text + "\n")
-    return 1 if args.check and result["http"]["p95_ms"] > TARGET_P95_MS else 0
+    return 1 if args.check and results[-1]["http"]["p95_ms"] > TARGET_P95_MS else 0
 
 
 if __name__ == "__main__":

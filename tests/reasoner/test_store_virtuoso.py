@@ -15,6 +15,7 @@ from reasoner.store import LocalStore, RemoteStore
 from reasoner.vocabulary import plant_iri
 from reasoner.world_model import WorldModel
 from tests.reasoner.fake_world import FakeTruss, FakeWorld
+from tests.reasoner.test_decision_reads import canonical
 
 
 def _unique(kind: str) -> str:
@@ -65,6 +66,9 @@ def test_a_task_runs_to_its_conclusion_on_virtuoso(virtuoso_server: str) -> None
         wm.start_task(plant))
     assert outcome.status == "done" and world.calls == ["scan", "look_around"]
     assert [h.state for h in wm.hypotheses(outcome.task)] == ["superseded", "confirmed"]
+    # its decisions read it in one query (select_decision.rq), as the seven queries read it
+    assert canonical(wm._reads_in_one_query(outcome.task)) == canonical(
+        wm._reads_one_by_one(outcome.task))
 
 
 @pytest.mark.parametrize("fmt", [ox.QueryResultsFormat.JSON, ox.QueryResultsFormat.TSV])
