@@ -27,7 +27,7 @@ from reasoner.world_model import WorldModel
 from reasoner.world_model.claims import ClaimBoard
 from sim.experiment import read_episodes, run_experiment
 from sim.fleet import FleetOptions, robot_iri, run_fleet
-from sim.parallel import episode_executor, robots_on
+from sim.parallel import DaskRobots, episode_executor, robots_on
 from sim.row import work_plant
 from sim.row_report import row_report
 from sim.row_scenario import load_row
@@ -239,6 +239,20 @@ def test_an_endpoint_the_workers_do_not_reach_is_named(cluster: str, endpoint: s
         assert robots.unreached(endpoint) == []
         nowhere = f"http://127.0.0.1:{free_port()}"
         assert len(robots.unreached(nowhere)) == 2
+
+
+def test_a_row_whose_endpoint_a_worker_does_not_reach_stops_before_writing(
+    cluster: str, endpoint: str, capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # a worker on another machine: the endpoint answers here, not there
+    monkeypatch.setattr(DaskRobots, "unreached", lambda self, url: ["tcp://10.0.0.9:40000"])
+    assert main(["row", "--scenario", str(ROW_6), "--robots", "2", "--endpoint", endpoint,
+                 "--scheduler", cluster]) == 1
+    assert capsys.readouterr().err == (
+        f"hypograph: error: the endpoint {endpoint} does not answer from the Dask worker(s) "
+        "tcp://10.0.0.9:40000: give --endpoint a SPARQL server every worker reaches\n")
+    assert WorldModel(endpoint=endpoint, load_ontology=False).quad_count() == 0
 
 
 @pytest.mark.parametrize(("scheduler", "message"), [
