@@ -307,8 +307,9 @@ class QueryMachine:
         outcome.decisions += 1
         status = "done" if d.has("done") else "undetermined" if d.has("undetermined") else "running"
         shown = sorted(str(a) for a in d.atoms if a.name in SHOWN)
-        queries: tuple[str, ...] = (
-            DECISION_QUERIES if outcome.decisions > 1 else PRIOR_QUERIES + DECISION_QUERIES)
+        # the queries that ran: on an endpoint the seven decision queries go as one
+        read = ("select_decision",) if self.wm.remote else DECISION_QUERIES
+        queries: tuple[str, ...] = read if outcome.decisions > 1 else PRIOR_QUERIES + read
         if self.planner == "infogain":
             queries += ("select_camera_path",)
         decision = self.wm.write_decision(task, rule_files=["decide.lp"], atoms=shown,

@@ -20,6 +20,7 @@ from reasoner.records import DetectionRecord, ExecutionRecord, HypothesisRecord,
 from reasoner.world_model import WorldModel
 from reasoner.world_model.decision import DecisionReads
 from reasoner.world_model.terms import integer
+from reasoner.world_model.views import decisions
 from sim.server import OxigraphServer
 from tests.reasoner.fake_world import FakeTruss, FakeWorld
 
@@ -137,6 +138,8 @@ def test_a_decision_is_one_query_on_an_endpoint_and_seven_on_the_embedded_store(
         task = wm.start_task(plant)
         machine = QueryMachine(wm, plant, world.executors())  # type: ignore[arg-type]
         assert machine.run(task).status == "done"
+        # the decision records name the queries that ran
+        assert {q for d in decisions(wm, task)[1:] for q in d.queries} == set(expected)
         machine.prior_facts()
         sent: list[str] = []
         select = wm.select
