@@ -322,8 +322,7 @@ def run_fleet(row: RowScenario, robots: int, endpoint: str | None = None,
             run = start_run(wm, f"row {row.name}, episode {options.episode}, {robots} robot(s)")
             started = time.perf_counter()
             for i in range(1, robots + 1):
-                fleet.start(i, robot_main, i, robots, endpoint, run, row, options, work,
-                            fleet.messages, fleet.stop)
+                fleet.start(i, robot_main, i, robots, endpoint, run, row, options, work)
             plants, errors, counts = _relay(fleet, started, options.deadline, on_message)
             errors += fleet.failures()
             exits = fleet.exits()

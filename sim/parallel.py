@@ -151,8 +151,9 @@ class LocalRobots:
         return []
 
     def start(self, index: int, fn: Callable[..., int], *args: Any) -> None:
-        """Start robot ``index``: ``fn(*args)`` in a process of its own."""
-        process = self._context.Process(target=_exit_with, args=(fn, *args),
+        """Start robot ``index``: ``fn(*args, messages, stop)`` in a process of its own."""
+        process = self._context.Process(target=_exit_with,
+                                        args=(fn, *args, self.messages, self.stop),
                                         name=f"robot-{index}")
         self._processes.append(process)
         process.start()
@@ -187,6 +188,24 @@ class LocalRobots:
             process.join(timeout=10)
 
 
+def _dask_robot(fn: Callable[..., int], name: str, *args: Any) -> int:
+    """A robot's Dask task: ``fn(*args, messages, stop)`` with the run's queue and stop event.
+
+    They are passed by name and joined here, on the worker: a task's arguments may be unpickled
+    on the scheduler, where a queue would connect through a client of the scheduler's own
+    process (a ``LocalCluster`` beside a ``Client``), blocking the scheduler's event loop.
+    """
+    from distributed import Event, Queue
+
+    messages, stop = _channels(name)
+    return fn(*args, Queue(messages), Event(stop))  # type: ignore[no-untyped-call]
+
+
+def _channels(name: str) -> tuple[str, str]:
+    """The names of run ``name``'s message queue and stop event on the scheduler."""
+    return f"hypograph-{name}-messages", f"hypograph-{name}-stop"
+
+
 class DaskRobots:
     """The robots as tasks on the workers of a Dask cluster, one robot per worker.
 
@@ -212,8 +231,9 @@ class DaskRobots:
                              f"worker(s) after {timeout:g} s, and each robot needs one of its "
                              "own (start more workers or lower --robots)") from None
         self._workers = sorted(client.scheduler_info()["workers"])
-        self.messages: Any = Queue(f"hypograph-{self._name}-messages", client=client)  # type: ignore[no-untyped-call]
-        self.stop: Any = Event(f"hypograph-{self._name}-stop", client=client)  # type: ignore[no-untyped-call]
+        messages, stop = _channels(self._name)
+        self.messages: Any = Queue(messages, client=client)  # type: ignore[no-untyped-call]
+        self.stop: Any = Event(stop, client=client)  # type: ignore[no-untyped-call]
         self._futures: list[Any] = []
         from distributed.comm.addressing import get_address_host
         from distributed.utils import get_ip
@@ -230,10 +250,12 @@ class DaskRobots:
         return sorted(worker for worker, answered in replies.items() if not answered)
 
     def start(self, index: int, fn: Callable[..., int], *args: Any) -> None:
-        """Start robot ``index``: ``fn(*args)`` as a task, on a worker of its own."""
+        """Start robot ``index``: ``fn(*args, messages, stop)`` as a task, on a worker of its
+        own."""
         worker = self._workers[(index - 1) % len(self._workers)]
         self._futures.append(self._client.submit(
-            fn, *args, key=f"robot-{index}-{self._name}", pure=False, workers=[worker],
+            _dask_robot, fn, self._name, *args, key=f"robot-{index}-{self._name}", pure=False,
+            workers=[worker],
             allow_other_workers=True))  # a robot started again after its worker died: anywhere
 
     def take(self, timeout: float) -> list[Any]:

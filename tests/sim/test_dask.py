@@ -124,8 +124,10 @@ def _per_plant(report: Report) -> list[tuple[Any, ...]]:
 def test_two_robots_on_the_cluster_finish_every_plant_exactly_once(
     cluster: str, capsys: pytest.CaptureFixture[str],
 ) -> None:
-    assert main(["row", "--scenario", str(ROW_6), "--robots", "2", "--width", "160", "--json",
-                 "--scheduler", cluster]) == 0
+    with distributed.Client(cluster) as client, distributed.get_task_stream(client) as stream:
+        assert main(["row", "--scenario", str(ROW_6), "--robots", "2", "--width", "160",
+                     "--json", "--scheduler", cluster]) == 0
+    ran = {t["key"]: t["worker"] for t in stream.data}
     out, err = capsys.readouterr()
     report = json.loads(out)
     assert [p["plant"] for p in report["plants"]] == [p.name for p in load_row(ROW_6).plants]
@@ -139,9 +141,9 @@ def test_two_robots_on_the_cluster_finish_every_plant_exactly_once(
     assert report["errors"] == []
     progress = [line for line in err.splitlines() if line.startswith("… [")]
     assert len(progress) == 6 and progress[-1].startswith("… [6/6] plant ")
-    with distributed.Client(cluster) as client:  # the robots ran there, on kept rigs
-        kept = client.run(lambda: __import__("sim.worker").worker._reusing)
-    assert all(kept.values())
+    # each robot was a task of the cluster, on a worker of its own
+    robots = {key.split("-")[1]: worker for key, worker in ran.items() if key.startswith("robot-")}
+    assert sorted(robots) == ["1", "2"] and len(set(robots.values())) == 2
 
 
 def test_robots_on_the_cluster_conclude_what_local_robot_processes_conclude(
