@@ -209,6 +209,7 @@ def robot_main(index: int, robots: int, endpoint: str, run: NamedNode, row: RowS
     heart: _Heart | None = None
     try:
         with WorldModel(endpoint=endpoint, load_ontology=False) as wm:
+            wm.robot = robot  # its poses of the plants it sees are in its own base frame
             board = ClaimBoard(wm, run, robot)
             if robot in board.state().ages:
                 raise HypographError("started again after its first run in this run stopped "

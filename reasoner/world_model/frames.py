@@ -27,6 +27,7 @@ from reasoner.geometry import FrameGraph, Position, connection_from_row, yaw_qua
 from reasoner.store import Backend, Row
 from reasoner.vocabulary import (
     HG,
+    PROV,
     RDF_TYPE,
     RDFS_LABEL,
     ROBOT_FRAME,
@@ -56,12 +57,13 @@ def pose_iri(plant: str) -> NamedNode:
 
 def pose_quads(
     plant: str, frame: NamedNode, position: Sequence[float], yaw: float, *,
-    pose: NamedNode | None = None, at: Literal | None = None,
+    pose: NamedNode | None = None, at: Literal | None = None, robot: NamedNode | None = None,
 ) -> list[Quad]:
     """One pose of ``plant`` for its localisation graph: ``frame`` at ``position`` (x, y, z) and
     ``yaw`` (radians about z) in the robot base frame, as the result (one geometric connection,
     ``POSE/poseInRobotFrame``) of an observation of the plant, ``pose`` (default: a fresh
-    :func:`pose_iri`), made ``at`` (default: now)."""
+    :func:`pose_iri`), made ``at`` (default: now) by ``robot`` (``prov:wasAttributedTo``; the
+    robot base frame is that robot's: none named, the only robot's)."""
     graph = localisation_graph(plant)
     pose = pose or pose_iri(plant)
     result = NamedNode(pose.value + "/poseInRobotFrame")
@@ -71,6 +73,8 @@ def pose_quads(
         (RDF_TYPE, SOSA.Observation), (SOSA.hasFeatureOfInterest, plant_iri(plant)),
         (SOSA.hasResult, result), (SOSA.resultTime, at or now()),
     ]
+    if robot is not None:
+        observation.append((PROV.wasAttributedTo, robot))
     connection: list[tuple[NamedNode, NamedNode | Literal]] = [
         (RDF_TYPE, HG.GeometricConnection), (HG.source, ROBOT_FRAME), (HG.target, frame),
         (HG.expressedIn, ROBOT_FRAME), (HG.x, Literal(x)), (HG.y, Literal(y)),
@@ -95,6 +99,20 @@ class Frames(PriorGraphs):
     def __init__(self, backend: Backend) -> None:
         super().__init__(backend)
         self._chains: dict[tuple[str, str], FrameGraph] = {}
+        self._robot: NamedNode | None = None
+
+    @property
+    def robot(self) -> NamedNode | None:
+        """The robot this world model localises for. Several robots on one world model each
+        record the plants they see in their own base frame: a robot's poses name it, and it reads
+        its own poses (and those naming no robot), never another robot's. None (one robot, or a
+        reader that is no robot): poses name no robot, and the latest of any is read."""
+        return self._robot
+
+    @robot.setter
+    def robot(self, robot: NamedNode | None) -> None:
+        self._robot = robot
+        self._chains.clear()
 
     def _forget(self) -> None:
         self._chains.clear()
@@ -104,7 +122,7 @@ class Frames(PriorGraphs):
         """Record where the plant frame is in the robot base frame (from localisation): a new
         pose, which is the current one from now on (earlier poses stay, as a record)."""
         values = pose_values(position, yaw)
-        quads = pose_quads(plant, self._frame(plant), values, yaw)
+        quads = pose_quads(plant, self._frame(plant), values, yaw, robot=self._robot)
         self._write(quads)
         self._chains = {k: v for k, v in self._chains.items() if k[0] != plant}
 
@@ -117,8 +135,10 @@ class Frames(PriorGraphs):
 
     def plant_pose(self, plant: str) -> Row | None:
         """The current pose of ``plant`` (a row of ``select_plant_pose``); None before the first."""
-        rows = self.select("select_plant_pose", {"plant": plant_iri(plant)},
-                           default_graph=[localisation_graph(plant)])
+        inputs: dict[str, NamedNode] = {"plant": plant_iri(plant)}
+        if self._robot is not None:
+            inputs["robot"] = self._robot
+        rows = self.select("select_plant_pose", inputs, default_graph=[localisation_graph(plant)])
         return rows[0] if rows else None
 
     def _query_frame_graph(self, plant: str, obj: NamedNode) -> FrameGraph:

@@ -52,6 +52,25 @@ def test_a_new_pose_is_current_and_the_earlier_one_stays(wm: WorldModel) -> None
     assert sorted(v["x"] for v in _poses(wm, plant).values()) == [[0.95], [1.1]]
 
 
+def test_each_robot_reads_the_poses_it_recorded_in_its_own_base_frame(wm: WorldModel) -> None:
+    """Two robots at neighbouring plants each record both plants' poses, in their own base
+    frames, on one world model: each must go on reading its own (the other's, newer, would move
+    the plant by the distance between the robots); poses naming no robot stay readable."""
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.9, 0.0])  # before the robots: a pose naming no robot
+    one, two = (ox.NamedNode(f"urn:example:robot/{n}") for n in (1, 2))
+    wm.robot = one
+    assert _origin(wm, plant) == (0.9, 0.0)
+    wm.set_plant_pose(plant, [0.95, 0.1])
+    wm.robot = two
+    wm.set_plant_pose(plant, [0.95, -0.3])  # robot 2, a plant further on, sees it behind
+    assert _origin(wm, plant) == (0.95, -0.3)
+    wm.robot = one
+    assert _origin(wm, plant) == (0.95, 0.1)
+    wm.robot = None  # a reader that is no robot: the latest pose, whoever recorded it
+    assert _origin(wm, plant) == (0.95, -0.3)
+
+
 def _frame(plant: str) -> ox.NamedNode:
     return ox.NamedNode(plant_base(plant) + "plantFrame")  # :plantFrame of three_truss.ttl
 

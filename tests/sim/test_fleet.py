@@ -19,7 +19,7 @@ from pyoxigraph import NamedNode
 from reasoner.cli import main
 from reasoner.errors import HypographError, SkillError
 from reasoner.report import Report
-from reasoner.vocabulary import plant_iri
+from reasoner.vocabulary import localisation_graph, plant_iri
 from reasoner.world_model import WorldModel
 from reasoner.world_model.claims import ClaimBoard, RowTask
 from sim.fleet import FleetOptions, FleetResult, robot_iri, run_fleet
@@ -218,3 +218,24 @@ def test_a_robot_that_fails_stops_and_the_other_finishes_the_row(endpoint: str) 
     assert report["writes"]["unfinished_tasks"] == 1
     assert report["writes"]["lost"] == report["writes"]["duplicated"] == 0
     assert "error: robot 1: a simulated fault" in format_row_report(report).splitlines()
+
+
+POSE_ROBOTS = """PREFIX prov: <http://www.w3.org/ns/prov#>
+PREFIX sosa: <http://www.w3.org/ns/sosa/>
+SELECT ?pose ?robot WHERE { VALUES ?g { %s } GRAPH ?g { ?pose sosa:hasFeatureOfInterest ?plant ;
+  sosa:hasResult ?connection . OPTIONAL { ?pose prov:wasAttributedTo ?robot } } }"""
+
+
+def test_each_robot_records_the_plants_it_sees_in_its_own_name(endpoint: str) -> None:
+    """Robots at neighbouring plants both pose both plants, each in its own base frame: every pose
+    of the run names its robot, so that neither reads the other's (which once made a plant false
+    when two robots met)."""
+    row = load_row(ROW_6)
+    report = row_report(run_fleet(row, 2, endpoint, FleetOptions(width=160, deadline=120)))
+    graphs = " ".join(str(localisation_graph(p.name)) for p in row.plants)
+    assert report["writes"]["lost"] == report["writes"]["duplicated"] == 0
+    with WorldModel(endpoint=endpoint, load_ontology=False) as wm:
+        _, rows = wm.run_query(POSE_ROBOTS % graphs)
+    robots = [r.get("robot") for r in rows]
+    assert rows and None not in robots, "a pose that names no robot"
+    assert len(set(robots)) == 2, "each robot poses the plants it sees"
