@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from reasoner.errors import InputError, ScenarioError
+from reasoner.errors import InputError, ScenarioError, ValidationError
 from reasoner.planning import DEFAULT_PLANNER
 from reasoner.report import Report
 from reasoner.rig_skills import RigSkills
@@ -302,7 +302,12 @@ def run_revisit(
                                        ep.ground_truth())
             report, _ = run_task(wm, task, plant, skills, truth, on_step=on_step,
                                  planner=planner)
-        outcome = wm.revise(plant, task)
+        try:
+            outcome = wm.revise(plant, task)
+        except ValidationError as refused:
+            # what the visit measured breaks the model (shapes, spacings, the shared offset): the
+            # plant keeps its last revision, the visit says why, and the next visit goes on
+            outcome = RevisionOutcome(None, reason=str(refused))
         found = _changes_found(outcome)
         reports.append({
             "visit": visit.number, "days": visit.days, "visited": when.isoformat(),

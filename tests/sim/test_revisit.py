@@ -11,7 +11,7 @@ import pytest
 from pyoxigraph import NamedNode
 
 from reasoner.cli import main
-from reasoner.errors import InputError, ScenarioError
+from reasoner.errors import InputError, ScenarioError, ValidationError
 from reasoner.world_model import WorldModel
 from reasoner.world_model.instances import Changes, KnownTruss, revision_quads
 from sim.revisit import REVISIT_DIR, load_revisit, run_revisit, visits
@@ -143,3 +143,18 @@ def test_a_revisit_task_that_fails_part_way_is_left_abandoned_with_the_error(
     assert task.status == "abandoned"
     abandonment = wm.abandonment(task.iri)
     assert abandonment is not None and "RuntimeError: the arm stopped" in abandonment.reason
+
+
+def test_a_revision_the_model_refuses_is_reported_and_the_next_visit_goes_on(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def refuse(self: object, plant: str, *args: object) -> None:
+        raise ValidationError(f"revision of plant {plant!r} refused: a truss left its window")
+
+    monkeypatch.setattr("reasoner.world_model.instances.Instances._check", refuse)
+    wm = WorldModel()
+    report = run_revisit(_file(tmp_path, "[[visit]]\ndays = 3\n"), wm=wm, width=160)
+    assert [v["status"] for v in report["visits"]] == ["done", "done"]
+    assert [v["changes"]["revision"] for v in report["visits"]] == [None, None]
+    assert all(v["changes"]["reason"].endswith("refused: a truss left its window")
+               for v in report["visits"])
+    assert wm.revisions(report["plant"]) == []
