@@ -22,17 +22,18 @@ from pyoxigraph import NamedNode
 from reasoner.cli import main
 from reasoner.errors import HypographError, InputError
 from reasoner.report import Report
-from reasoner.vocabulary import plant_iri
 from reasoner.world_model import WorldModel
-from reasoner.world_model.claims import ClaimBoard
 from sim.experiment import read_episodes, run_experiment
-from sim.fleet import FleetOptions, robot_iri, run_fleet
+from sim.fleet import FleetOptions, run_fleet
 from sim.parallel import DaskRobots, episode_executor, robots_on
 from sim.row import work_plant
 from sim.row_report import row_report
 from sim.row_scenario import load_row
 from sim.server import free_port
-from tests.sim.test_fleet import _failing_on_its_first_plant
+from tests.sim.test_fleet import (
+    _failing_on_its_first_plant,
+    assert_killed_plant_finished_by_the_other,
+)
 
 ROW_6 = Path(__file__).resolve().parents[2] / "sim" / "scenarios" / "rows" / "row_6.toml"
 
@@ -177,23 +178,8 @@ def test_a_robot_whose_worker_is_killed_has_its_plant_finished_by_the_other(
     assert result.exits == [1, 0]
     assert result.errors == ["robot 1: started again after its first run in this run stopped "
                              "(a Dask worker lost); it stops, and its plant is reclaimed"]
-    assert result.reclaims == 1
-    killed_robot, other = robot_iri(result.run, 1), robot_iri(result.run, 2)
-    wm = WorldModel(endpoint=endpoint)
-    (killed,) = [t for t in wm.tasks() if t.label == "killed"]
-    assert killed.status == "abandoned"
-    abandonment = wm.abandonment(killed.iri)
-    assert abandonment is not None and abandonment.by == other
-    finished = [t for t in ClaimBoard(wm, result.run).tasks() if t.finished]
-    assert sorted(t.plant.value for t in finished) == sorted(plant_iri(p.name).value
-                                                             for p in row.plants)
-    (redone,) = [t for t in finished if t.plant.value == plant_iri(killed.plant).value]
-    assert redone.robot == other
-    assert any(t.robot == killed_robot for t in finished), "robot 1 finished its first plant"
-    report = row_report(result)  # robot 1's message of its first plant outlived its worker
-    assert report["writes"]["mismatches"] == []
-    assert report["writes"]["lost"] == report["writes"]["duplicated"] == 0
-    assert [r["plants"] for r in report["per_robot"]] == [1, 5]
+    assert_killed_plant_finished_by_the_other(result, endpoint, row)
+    assert [r["plants"] for r in row_report(result)["per_robot"]] == [1, 5]
 
 
 def test_a_robot_that_fails_on_the_cluster_stops_beating_and_the_other_finishes_the_row(

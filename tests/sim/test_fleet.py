@@ -94,6 +94,14 @@ def test_a_robot_killed_holding_a_claim_has_its_plant_finished_by_the_other(
     options = FleetOptions(width=160, beat=0.2, stale_after=1.5, deadline=120)
     result = run_fleet(row, 2, endpoint, options, work=_killed_on_its_second_plant)
     assert result.exits == [-signal.SIGKILL, 0]
+    assert_killed_plant_finished_by_the_other(result, endpoint, row)
+
+
+def assert_killed_plant_finished_by_the_other(result: FleetResult, endpoint: str,
+                                              row: Any) -> None:
+    """Robot 1 was killed in its task labelled "killed": the task reads as abandoned by robot 2,
+    which finished that plant; every plant finished once, robot 1's first plant among them, and
+    the writes are whole (robot 1's message of its first plant outlived it)."""
     assert result.reclaims == 1
     killed_robot, other = robot_iri(result.run, 1), robot_iri(result.run, 2)
     wm = WorldModel(endpoint=endpoint)
@@ -101,7 +109,6 @@ def test_a_robot_killed_holding_a_claim_has_its_plant_finished_by_the_other(
     assert killed.status == "abandoned"
     abandonment = wm.abandonment(killed.iri)
     assert abandonment is not None and abandonment.by == other
-    # the killed robot's plant was finished by the other robot, and no plant twice
     finished = [t for t in ClaimBoard(wm, result.run).tasks() if t.finished]
     assert sorted(t.plant.value for t in finished) == sorted(plant_iri(p.name).value
                                                              for p in row.plants)
@@ -109,6 +116,7 @@ def test_a_robot_killed_holding_a_claim_has_its_plant_finished_by_the_other(
     assert redone.robot == other
     assert any(t.robot == killed_robot for t in finished), "robot 1 finished its first plant"
     report = row_report(result)
+    assert report["writes"]["mismatches"] == []
     assert report["writes"]["lost"] == report["writes"]["duplicated"] == 0
     assert report["writes"]["unfinished_tasks"] == 1
     assert report["claims"]["reclaimed"] == 1
