@@ -38,6 +38,7 @@ except ImportError:  # run from a checkout without installing
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     from sim.fleet import FleetOptions, run_fleet
 
+from reasoner.planning import DEFAULT_PLANNER, PLANNERS
 from sim.row_report import row_report
 from sim.row_scenario import RowScenario, load_row
 
@@ -71,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--row", default=str(ROWS / "row_20.toml"))
     parser.add_argument("--width", type=int, default=320)
     parser.add_argument("--episode", type=int, default=0)
-    parser.add_argument("--planner", default="paper")
+    parser.add_argument("--planner", choices=PLANNERS, default=DEFAULT_PLANNER)
     parser.add_argument("--robots", default="1,2", help="robot counts to run, comma-separated")
     parser.add_argument("--repeat", type=int, default=1, help="runs of each robot count")
     parser.add_argument("--quick", action="store_true", help="the 6-plant row, 160 px wide")

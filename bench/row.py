@@ -32,6 +32,7 @@ except ImportError:  # run from a checkout without installing
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     from sim.row import load_row, run_row, sample_row
 
+from reasoner.planning import DEFAULT_PLANNER, PLANNERS
 from reasoner.world_model import WorldModel
 from sim import worker
 from sim.row import RowEpisode
@@ -66,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--row", default=str(ROWS / "row_20.toml"))
     parser.add_argument("--width", type=int, default=320)
     parser.add_argument("--episode", type=int, default=0)
-    parser.add_argument("--planner", default="paper")
+    parser.add_argument("--planner", choices=PLANNERS, default=DEFAULT_PLANNER)
     parser.add_argument("--json", help="write the plants' reports to this file (JSON lines)")
     parser.add_argument("--store", help="keep the world model in this on-disk store (for "
                                         "hypograph query --store) instead of in memory")

@@ -35,7 +35,7 @@ VIEWPOINT_SECONDS = 0.5
 """Seconds per viewpoint: settling and capturing an image."""
 PLANNERS = ("paper", "infogain")
 """The planners: Algorithm 2 as published, and the information-gain choice."""
-DEFAULT_PLANNER = "paper"
+DEFAULT_PLANNER = "infogain"
 """The planner a run uses unless told: the one measured better (see the README)."""
 
 LookOptions = Callable[[SkillRequest], Sequence[LookOption]]

@@ -29,6 +29,7 @@ from reasoner.association import (
 )
 from reasoner.errors import InputError, RuleError, SkillError
 from reasoner.planning import (
+    DEFAULT_PLANNER,
     PLANNERS,
     LookOptions,
     confirm_option_facts,
@@ -140,7 +141,7 @@ class QueryMachine:
         planner: ``paper`` (Algorithm 2: every truss missing under any hypothesis, lowest
             first, the region scan over the paper's ROI) or ``infogain`` (the test that removes
             most uncertainty per unit of cost, ``rules/test_selection.lp``, and the region scan
-            over the model's truss windows only).
+            over the model's truss windows only; the default, measured better: see the README).
         look_options: the viewpoint sets a targeted look may use (geometry, from the skill
             executors): what the ``infogain`` planner weighs. Without it, that planner knows
             no test but the region scan.
@@ -158,7 +159,7 @@ class QueryMachine:
         max_decisions: int = 40,
         reobserve_radius: float = 0.06,
         on_step: Callable[[str], None] | None = None,
-        planner: str = "paper",
+        planner: str = DEFAULT_PLANNER,
         look_options: LookOptions | None = None,
     ) -> None:
         if planner not in PLANNERS:

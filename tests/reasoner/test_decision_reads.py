@@ -56,7 +56,8 @@ def cut_short(wm: WorldModel) -> None:
 @pytest.fixture(scope="module")
 def stored() -> Iterator[tuple[WorldModel, WorldModel]]:
     """A server holding a 6-plant row worked by one robot (neighbour evidence taken in, a plant
-    undetermined), the four visits of a revisit (re-observed trusses), an episode of the
+    undetermined) and the four visits of a revisit (re-observed trusses), both with the paper's
+    planner, an episode of the
     information-gain planner (a confirming look, its better detection superseding the weak one,
     a look from one side) and a family cut short; and the same dataset in an embedded store."""
     with OxigraphServer(memory=True) as server:
@@ -64,9 +65,10 @@ def stored() -> Iterator[tuple[WorldModel, WorldModel]]:
                                   "--endpoint", server.url],
                                  stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
                 for args in (["row", "--scenario", str(SCENARIOS / "rows" / "row_6.toml"),
-                              "--robots", "1"],
+                              "--robots", "1", "--planner", "paper"],
                              ["revisit", "--scenario",
-                              str(SCENARIOS / "revisits" / "four_truss_revisits.toml")],
+                              str(SCENARIOS / "revisits" / "four_truss_revisits.toml"),
+                              "--planner", "paper"],
                              ["run", "--scenario", str(SCENARIOS / "situation_4.toml"),
                               "--episode", "3", "--planner", "infogain"])]
         for run in runs:  # all at once: their plants differ
@@ -136,7 +138,10 @@ def test_a_decision_is_one_query_on_an_endpoint_and_seven_on_the_embedded_store(
         plant = wm.load_plant("three_truss")
         wm.set_plant_pose(plant, [0.95, 0.0, 0.0])
         task = wm.start_task(plant)
-        machine = QueryMachine(wm, plant, world.executors())  # type: ignore[arg-type]
+        # Algorithm 2: the fake world's look_around finds the hidden truss (it offers no look
+        # options for the information-gain planner)
+        machine = QueryMachine(wm, plant, world.executors(),  # type: ignore[arg-type]
+                               planner="paper")
         assert machine.run(task).status == "done"
         # the decision records name the queries that ran
         assert {q for d in decisions(wm, task)[1:] for q in d.queries} == set(expected)

@@ -34,7 +34,8 @@ def _truss(name: str) -> str:
 def _visit(wm: WorldModel, world: FakeWorld, day: int) -> tuple[TaskOutcome, RevisionOutcome]:
     wm.visit_time = FIRST + dt.timedelta(days=day)
     task = wm.start_task(PLANT)
-    outcome = QueryMachine(wm, PLANT, world.executors()).run(task)  # type: ignore[arg-type]
+    outcome = QueryMachine(wm, PLANT, world.executors(),  # type: ignore[arg-type]
+                           planner="paper").run(task)
     return outcome, wm.revise(PLANT, task)
 
 
@@ -167,7 +168,7 @@ def test_a_known_truss_behind_a_leaf_is_looked_for_from_one_side(memory_wm: Worl
     memory_wm.visit_time = FIRST + dt.timedelta(days=3)
     task = memory_wm.start_task(PLANT)
     outcome = QueryMachine(memory_wm, PLANT, executors,  # type: ignore[arg-type]
-                           look_options=_sides).run(task)
+                           look_options=_sides, planner="paper").run(task)
     assert outcome.status == "done"
     assert views == ["side(-50)"]
 

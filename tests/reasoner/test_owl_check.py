@@ -38,7 +38,10 @@ def _stored_episode(folder: Path) -> list[ox.Quad]:
         task = wm.start_task(plant)
         world = FakeWorld([FakeTruss((0.87, 0, 0.36), hidden_from_front=True),
                            FakeTruss((0.87, 0, 0.58)), FakeTruss((0.87, 0, 0.80))])
-        assert QueryMachine(wm, plant, world.executors()).run(task).status == "done"  # type: ignore[arg-type]
+        # Algorithm 2, whose look the fake world's look_around answers
+        machine = QueryMachine(wm, plant, world.executors(),  # type: ignore[arg-type]
+                               planner="paper")
+        assert machine.run(task).status == "done"
         return list(ox.parse(wm.dump(ox.RdfFormat.N_QUADS), format=ox.RdfFormat.N_QUADS))
 
 

@@ -14,6 +14,11 @@ from reasoner.world_model import WorldModel
 from tests.reasoner.fake_world import FakeTruss, FakeWorld
 
 EXAMPLES = Path(__file__).parents[2] / "examples"
+PAPER = "paper"
+"""The planner of these tests: Algorithm 2, a look from all of Skill B's viewpoints at every truss
+missing under any hypothesis, which the fake world's ``look_around`` stands for. The fake offers
+no look options, so the default (information-gain) planner would know no test but the scan here;
+its choices are tested in tests/rules/test_test_selection_lp.py and tests/sim/test_planner.py."""
 
 
 def _run(wm: WorldModel, world: FakeWorld, model: str = "three_truss"
@@ -21,7 +26,8 @@ def _run(wm: WorldModel, world: FakeWorld, model: str = "three_truss"
     plant = wm.load_plant(model)
     wm.set_plant_pose(plant, [0.95, 0.0])
     task = wm.start_task(plant)
-    outcome = QueryMachine(wm, plant, world.executors()).run(task)  # type: ignore[arg-type]
+    outcome = QueryMachine(wm, plant, world.executors(),  # type: ignore[arg-type]
+                           planner=PAPER).run(task)
     return wm, outcome
 
 
@@ -30,7 +36,8 @@ def _run_with(wm: WorldModel, world: FakeWorld, **options: float
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
     task = wm.start_task(plant)
-    return wm, QueryMachine(wm, plant, world.executors(), **options).run(task)  # type: ignore[arg-type]
+    return wm, QueryMachine(wm, plant, world.executors(),  # type: ignore[arg-type]
+                            planner=PAPER, **options).run(task)
 
 
 def _concluded(wm: WorldModel, outcome: TaskOutcome) -> dict[str, float]:
@@ -208,7 +215,7 @@ def test_a_family_cut_short_by_a_bound_is_recorded_and_never_concluded_from(
     wm.set_plant_pose(plant, [0.95, 0.0])
     task = wm.start_task(plant)
     machine = QueryMachine(wm, plant, world.executors(),  # type: ignore[arg-type]
-                           max_hypotheses=int(bounds.get("max_hypotheses", 32)))
+                           max_hypotheses=int(bounds.get("max_hypotheses", 32)), planner=PAPER)
     if "association_timeout" in bounds:   # only the association: the decisions still have time
         machine.associator.solve_timeout = bounds["association_timeout"]
     outcome = machine.run(task)
@@ -258,6 +265,7 @@ def test_a_task_stopped_by_the_decision_bound_is_recorded_undetermined() -> None
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
     task = wm.start_task(plant)
-    outcome = QueryMachine(wm, plant, world.executors(), max_decisions=2).run(task)  # type: ignore[arg-type]
+    outcome = QueryMachine(wm, plant, world.executors(),  # type: ignore[arg-type]
+                           max_decisions=2, planner=PAPER).run(task)
     assert outcome.status == "undetermined" and outcome.reason == "the decision bound was reached"
     assert [t.status for t in wm.tasks(task)] == ["undetermined"]

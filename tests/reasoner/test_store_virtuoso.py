@@ -62,8 +62,9 @@ def test_a_task_runs_to_its_conclusion_on_virtuoso(virtuoso_server: str) -> None
     wm.set_plant_pose(plant, [0.95, 0.0])
     world = FakeWorld([FakeTruss((0.87, 0, 0.36), hidden_from_front=True),
                        FakeTruss((0.87, 0, 0.58)), FakeTruss((0.87, 0, 0.80))])
-    outcome = QueryMachine(wm, plant, world.executors()).run(  # type: ignore[arg-type]
-        wm.start_task(plant))
+    # Algorithm 2, whose look the fake world's look_around answers
+    outcome = QueryMachine(wm, plant, world.executors(),  # type: ignore[arg-type]
+                           planner="paper").run(wm.start_task(plant))
     assert outcome.status == "done" and world.calls == ["scan", "look_around"]
     assert [h.state for h in wm.hypotheses(outcome.task)] == ["superseded", "confirmed"]
     # its decisions read it in one query (select_decision.rq), as the seven queries read it

@@ -98,12 +98,13 @@ def test_design_time_perception_leaves_two_trusses_merged_in_one_cluster(tmp_pat
 
 @pytest.fixture(scope="module")
 def stored(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], str]:
-    """The refutation episode, run as a command with ``--store``: (its report, the store)."""
+    """The refutation episode, run as a command with ``--store``: (its report, the store).
+    With the paper's planner, one look (from all of Skill B's viewpoints) refutes."""
     store = str(tmp_path_factory.mktemp("examples") / "wm")
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         assert main(["run", "--scenario", str(REFUTATION), "--store", store, "--width", WIDTH,
-                     "--json"]) == 0
+                     "--json", "--planner", "paper"]) == 0
     return json.loads(out.getvalue()), store
 
 

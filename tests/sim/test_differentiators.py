@@ -12,6 +12,9 @@ depends on it.
 - negative evidence refutes a hypothesis (``tests/data/refutation.toml``);
 - a truss seen again is written as a re-observation, never matched a second time, and left out
   of the report (4, episode 7).
+
+The last two, and their controls, run with the paper's planner (Algorithm 2), whose looks in
+those episodes show what they test.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ import jsonschema
 import pytest
 from pyoxigraph import NamedNode
 
+from reasoner.planning import DEFAULT_PLANNER
 from reasoner.resources import rules_dir
 from reasoner.vocabulary import local_name
 from reasoner.world_model import WorldModel
@@ -44,20 +48,22 @@ REPORT_SCHEMA = json.loads(
 SITUATIONS = sorted(SCENARIO_DIR.glob("*.toml"))
 REFUTATION = DATA / "refutation.toml"
 
-Run = Callable[[Path, int], tuple[dict[str, Any], Path]]
+Run = Callable[..., tuple[dict[str, Any], Path]]
+"""``run(scenario, episode, planner=DEFAULT_PLANNER)``: the episode's report and its store."""
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory: pytest.TempPathFactory) -> Run:
     """Run an episode once per module (with the shipped rules), keeping its store."""
-    done: dict[tuple[Path, int], tuple[dict[str, Any], Path]] = {}
+    done: dict[tuple[Path, int, str], tuple[dict[str, Any], Path]] = {}
 
-    def once(scenario: Path, episode: int) -> tuple[dict[str, Any], Path]:
-        if (scenario, episode) not in done:
+    def once(scenario: Path, episode: int, planner: str = DEFAULT_PLANNER
+             ) -> tuple[dict[str, Any], Path]:
+        if (scenario, episode, planner) not in done:
             store = tmp_path_factory.mktemp("wm") / "store"
-            done[scenario, episode] = (run_episode(scenario, episode, width=WIDTH,
-                                                   store=str(store)), store)
-        return done[scenario, episode]
+            done[scenario, episode, planner] = (run_episode(
+                scenario, episode, width=WIDTH, store=str(store), planner=planner), store)
+        return done[scenario, episode, planner]
 
     return once
 
@@ -154,7 +160,7 @@ def test_a_look_that_sees_nothing_refutes_the_hypothesis_that_predicted_a_truss_
     # Three trusses of a young plant (tests/data/young_top_truss.ttl) fit trusses 1-3 (the top
     # one, above the leaf-removal level, not grown yet) or trusses 2-4 (truss1 missing below).
     # Only a look below the lowest detection tells them apart: it sees nothing.
-    report, _ = run(REFUTATION, 0)
+    report, _ = run(REFUTATION, 0, "paper")
     truth = _truth(REFUTATION, 0)
     assert _wrong_conclusion(report, truth) == [], format_report(report)
     positions = {d["id"]: d["position"] for d in report["detections"]}
@@ -175,7 +181,7 @@ def test_without_refutation_the_same_episode_ends_undetermined(
     neutralised: Callable[[str, str], None],
 ) -> None:
     neutralised("hypotheses.lp", "refuted")
-    report = run_episode(REFUTATION, 0, width=WIDTH)
+    report = run_episode(REFUTATION, 0, width=WIDTH, planner="paper")
     assert report["status"] == "undetermined" and report["conclusion"] is None, \
         format_report(report)
     assert [h["state"] for h in report["hypotheses"]] == ["open", "open"]
@@ -207,7 +213,7 @@ def _reobservations(store: Path, task: NamedNode) -> tuple[dict[str, str], dict[
 def test_a_truss_seen_again_is_stored_as_a_reobservation_and_neither_matched_nor_reported(
     run: Run,
 ) -> None:
-    report, store = run(RESEEN, RESEEN_EPISODE)
+    report, store = run(RESEEN, RESEEN_EPISODE, "paper")
     truth = _truth(RESEEN, RESEEN_EPISODE)
     assert _wrong_conclusion(report, truth) == [], format_report(report)
     again, stored = _reobservations(store, NamedNode(report["task"]))
@@ -229,5 +235,5 @@ def test_without_reobservation_the_same_episode_matches_the_truss_twice_and_conc
     neutralised: Callable[[str, str], None],
 ) -> None:
     neutralised("reobservation.lp", "reobserves")
-    report = run_episode(RESEEN, RESEEN_EPISODE, width=WIDTH)
+    report = run_episode(RESEEN, RESEEN_EPISODE, width=WIDTH, planner="paper")
     assert _wrong_conclusion(report, _truth(RESEEN, RESEEN_EPISODE)) != [], format_report(report)

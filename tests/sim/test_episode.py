@@ -107,13 +107,15 @@ def test_a_failing_skill_is_one_line_on_the_command_line(
 def test_the_report_of_a_stored_episode_is_rebuilt_from_the_world_model_alone(
     tmp_path: Any, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    # two episodes on one plant of one store: 2.3 episode 14 refutes a hypothesis on the way,
-    # and each task keeps its own ground truth
+    # two episodes on one plant of one store: 2.3 episode 14 refutes a hypothesis on the way
+    # (with the paper's planner), 2.1 episode 0 runs with the default one, and each task keeps
+    # its own ground truth and planner
     store = str(tmp_path / "wm")
     runs = []
-    for scenario, episode in (("situation_2_3", "14"), ("situation_2_1", "0")):
+    for scenario, episode, *planner in (("situation_2_3", "14", "--planner", "paper"),
+                                        ("situation_2_1", "0")):
         assert main(["run", "--scenario", scenario, "--episode", episode, "--store", store,
-                     "--width", str(WIDTH), "--json"]) == 0
+                     "--width", str(WIDTH), "--json", *planner]) == 0
         report = json.loads(capsys.readouterr().out)
         del report["seconds"]
         runs.append(report)

@@ -36,8 +36,9 @@ def episode(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
                     "draws the world model")
     folder = tmp_path_factory.mktemp("episode")
     store, images, page = folder / "wm", folder / "frames", folder / "run.html"
-    argv = ["run", "--scenario", "2.3", "--episode", "14", "--width", "160", "--json",
-            "--store", str(store), "--save-images", str(images), "--html", str(page)]
+    # the paper's planner: a look refutes a hypothesis on the way
+    argv = ["run", "--scenario", "2.3", "--episode", "14", "--planner", "paper", "--width", "160",
+            "--json", "--store", str(store), "--save-images", str(images), "--html", str(page)]
     out = folder / "report.json"
     with pytest.MonkeyPatch.context() as mp:
         lines: list[str] = []

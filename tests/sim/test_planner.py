@@ -3,6 +3,7 @@ sampled ground truth; what the planner chose is recorded in the world model."""
 
 from __future__ import annotations
 
+import json
 import math
 import shutil
 from pathlib import Path
@@ -10,6 +11,7 @@ from pathlib import Path
 import pytest
 from pyoxigraph import NamedNode
 
+from reasoner.cli import build_parser, main
 from reasoner.query_machine import QueryMachine
 from reasoner.resources import rules_dir
 from reasoner.world_model import WorldModel, open_world_model
@@ -73,6 +75,28 @@ def test_the_planner_and_its_choice_are_in_the_world_model(
 _DECISION_ATOMS = """
 PREFIX hg: <https://w3id.org/hypograph/core#>
 SELECT ?atom WHERE { GRAPH ?g { ?d a hg:Decision ; hg:derivedAtom ?atom } }
+"""
+
+
+def test_the_default_planner_is_the_information_gain_one(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # measured better (the README's comparison): every command that chooses one planner
+    # defaults to it, and a run without --planner records it in its report and its task
+    store = str(tmp_path / "wm")
+    assert main(["run", "--width", "160", "--json", "--store", store]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["planner"] == "infogain"
+    with open_world_model(store=store) as wm:
+        _, rows = wm.run_query(_TASK_PLANNER, named_graphs=wm.graphs())
+    assert [(r["task"].value, r["planner"].value) for r in rows] == [(report["task"], "infogain")]
+    commands = [["run"], ["revisit", "--scenario", "r.toml"], ["row", "--scenario", "r.toml"],
+                ["experiment"]]
+    assert [build_parser().parse_args(c).planner for c in commands] == ["infogain"] * 4
+
+
+_TASK_PLANNER = """
+PREFIX hg: <https://w3id.org/hypograph/core#>
+SELECT ?task ?planner WHERE { GRAPH ?g { ?task hg:planner ?planner } }
 """
 
 

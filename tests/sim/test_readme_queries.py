@@ -35,7 +35,7 @@ def test_after_situation_2_1_nothing_is_refuted_and_one_prediction_is_left(tmp_p
 
 
 def test_in_episode_14_of_situation_2_3_a_look_refutes_one_of_two_hypotheses(tmp_path: Path) -> None:
-    _run(tmp_path, "--scenario", "2.3", "--episode", "14")
+    _run(tmp_path, "--scenario", "2.3", "--episode", "14", "--planner", "paper")
     (refuted,) = _query("why_refuted", tmp_path)
     assert refuted.split()[0].endswith("family/1/hypothesis/1") and "Skill B" in refuted
     assert len(_query("alternatives", tmp_path)) == 2

@@ -109,9 +109,10 @@ def test_hypograph_revisit_finds_every_change_of_the_shipped_three_truss_plant(
     revisions = [v["changes"]["revision"].rsplit("/", 1)[-1] for v in report["visits"]]
     assert revisions == ["1", "2", "3", "4", "5"]
     # a harvested truss's window, seen clear and empty by the scan, needs no look; a truss
-    # behind a leaf (visits 2 and 4) does
+    # behind a leaf (visits 2 and 4) does; at visit 4 (the default, information-gain planner)
+    # the look sees truss3 in part, and a look from elsewhere confirms it
     assert [[s for s, _ in v["skills"]] for v in report["visits"]] == [
-        ["A", "B"], ["A", "B"], ["A"], ["A", "B"], ["A"]]
+        ["A", "B"], ["A", "B"], ["A"], ["A", "B", "B"], ["A"]]
 
 
 def test_a_revisit_refuses_a_plant_that_was_revisited_before(tmp_path: Path) -> None:

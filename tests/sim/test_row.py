@@ -31,7 +31,9 @@ def worked(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], st
     row = load_row(ROW)
     with WorldModel(path=store) as wm:
         prepare_row(wm, row)
-        reports = {name: work_plant(wm, row, name, width=160)
+        # the paper's planner: its region scan over the whole region sees a truss of each
+        # neighbour (the information-gain one scans the truss windows only)
+        reports = {name: work_plant(wm, row, name, width=160, planner="paper")
                    for name in ("plant2", "plant1", "plant3")}
     return reports, store
 
