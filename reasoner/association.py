@@ -134,6 +134,7 @@ class Associator:
         facts += [fact("spacing", s.lower.value, s.upper.value, mm(s.z_min), mm(s.z_max))
                   for s in self.wm.spacings(self.plant)]
         facts += [fact("harvestable", t.value) for t in self.wm.harvestable(self.plant)]
+        facts += [fact("open_slot", t.value) for t in self.wm.new_truss_slots(self.plant)]
         return facts
 
     def detection_facts(self, task: NamedNode) -> tuple[list[Fact], list[NamedNode]]:

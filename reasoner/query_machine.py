@@ -59,7 +59,7 @@ DECISION_QUERIES = ("select_task_graphs", "select_executed_skills", "select_dete
                     "select_looked_regions")
 SHOWN = ("refuted", "concluded", "associate", "done", "done_with", "undetermined", "continue",
          "next", "no_consistent", "cut_short", "chosen", "views", "score", "confirm", "weak", "unconfirmed",
-         "harvested", "scan_windows", "disputed", "one_side")
+         "harvested", "unfilled", "scan_windows", "disputed", "one_side")
 """The atoms of ``decide.lp`` a decision record keeps (the rest follow from them)."""
 
 
@@ -206,6 +206,8 @@ class QueryMachine:
             facts += [fact("required", t.value) for t in self.wm.required_trusses(self.plant)]
             # a revisited plant's known trusses: seen empty where they should be, harvested
             facts += [fact("harvestable", t.value) for t in self.wm.harvestable(self.plant)]
+            # and the slots new trusses may fill: seen empty there, unfilled
+            facts += [fact("open_slot", t.value) for t in self.wm.new_truss_slots(self.plant)]
             facts.append(fact("planner", constant(self.planner)))
             facts.append(fact("reobserve_radius", mm(self.reobserve_radius)))
             facts += [fact("tomato_min", t.iri.value, t.tomatoes_min)

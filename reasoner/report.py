@@ -156,7 +156,8 @@ def format_body(report: Report) -> list[str]:
         lines.append(f"conclusion: none (status {report['status']})")
     if "revision" in report:
         r = report["revision"]
-        words = {"Harvest": "harvested", "NewTruss": "new", "Lowering": "lowered"}
+        words = {"Harvest": "harvested", "NewTruss": "new", "NoNewTruss": "no new truss at",
+                 "Lowering": "lowered"}
         said = [f"{words.get(c['change'], c['change'])} "
                 + (local_name(c["truss"]) if "truss" in c else f"{c['offset']:.3f} m")
                 for c in r["changes"]]

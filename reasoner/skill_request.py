@@ -151,18 +151,28 @@ def scan_request(wm: WorldModel, plant: str, skill: SkillDescription, *,
 def _clear(wm: WorldModel, plant: str) -> tuple[tuple[Window, tuple[float, float]], ...]:
     """The windows a scan of a revisited plant checks to be seen clear: each harvestable known
     truss where it was measured, its tomatoes (a tomato radius of the model beyond its centre)
-    over the heights its window allows now."""
+    over the heights its window allows now; and each slot a new truss may fill, on the stem
+    axis and as wide to either side as the model lets a truss hang from it (its tomatoes
+    included), as a new truss may set at any side."""
     known = wm.known_positions(plant)
     harvestable = set(wm.harvestable(plant))
+    slots = set(wm.new_truss_slots(plant))
     out = []
     for t in wm.trusses(plant):
-        if t.iri not in known or t.iri not in harvestable or t.tomato_radius_max is None:
+        if t.tomato_radius_max is None:
             continue
-        x, y, _ = known[t.iri]
         radius = t.tomato_radius_max
-        low = wm.to_robot_frame(plant, (x, y, t.z_min))
-        high = wm.to_robot_frame(plant, (x, y, t.z_max))
-        window = Window(t.iri.value, (low[0], low[1]), low[2] - radius, high[2] + radius, radius)
+        if t.iri in known and t.iri in harvestable:
+            x, y, _ = known[t.iri]
+            low = wm.to_robot_frame(plant, (x, y, t.z_min))
+            high = wm.to_robot_frame(plant, (x, y, t.z_max))
+            half = radius
+        elif t.iri in slots and t.radial_max is not None:
+            low, high = wm.stem_point(plant, t.z_min), wm.stem_point(plant, t.z_max)
+            half = t.radial_max + radius
+        else:
+            continue
+        window = Window(t.iri.value, (low[0], low[1]), low[2] - radius, high[2] + radius, half)
         out.append((window, (t.z_min, t.z_max)))
     return tuple(out)
 

@@ -47,13 +47,13 @@ HG = Namespace(
     RowRun Claim claimsPlant inRun reclaims releasedAt Heartbeat
     PlantModel model sourceFile contentHash
     InstanceRevision instanceOf revisionNumber visitedAt knownTruss records Change Harvest NewTruss
-    Lowering offset
+    NoNewTruss checked Lowering offset
     NeighbourEvidence aboutPlant fitsTruss seenIn outlierOf EvidenceIntake""",
 )
 TOM = Namespace(
     "https://w3id.org/hypograph/tomato#",
     "Plant Stem Truss Leaf LeafDeck tomatoesMin tomatoesMax tomatoRadiusMin tomatoRadiusMax\n"
-    "    tomatoSpacingMax loweringPerDayMin loweringPerDayMax",
+    "    tomatoSpacingMax loweringPerDayMin loweringPerDayMax trussesSetPerDayMax",
 )
 SOSA = Namespace(
     "http://www.w3.org/ns/sosa/",

@@ -27,6 +27,9 @@
 %   harvestable(T)            optional: T is a known truss of a revisited plant (revisit.lp); a
 %                             region seen empty where T should be says harvested, and forbids
 %                             no matching.
+%   open_slot(T)              optional: T is a slot a new truss may fill (revisit.lp); likewise,
+%                             unless the matching fills a slot above T (a truss sets above the
+%                             one below it).
 %
 % Output
 %   assign(D, T)              detection D is model truss T.
@@ -47,7 +50,8 @@
 %        min(abs Hi, z(Dk) + gap Hi(Tk, T), z(Dm) - gap Lo(T, Tm)) + Tol]
 %     over the matched trusses Tk below and Tm above T (matching.lp states it once). A matching
 %     is forbidden if that range is empty (Lo > Hi) or lies inside an empty(E, ELo, EHi) region
-%     (ELo <= Lo, Hi <= EHi; evidence.lp states it once), unless T is harvestable.
+%     (ELo <= Lo, Hi <= EHi; evidence.lp states it once), unless T is harvestable, or an open
+%     slot with no slot above it filled.
 %   - Minimise the number of outliers.
 %
 % Why the predicted range is no output here: an exact max/min over every matched neighbour,
@@ -65,6 +69,7 @@
 #defined tomatoes/2.
 #defined tomato_tolerance/1.
 #defined harvestable/1.
+#defined open_slot/1.
 
 % --- Candidates (no choice involved: all of this is computed while grounding) ---------------
 
@@ -141,7 +146,10 @@ assoc(matching, D, T) :- assign(D, T).
 ranged(matching, T) :- window(T, Lo, Hi), evident(_, ELo, EHi), Lo <= EHi, ELo <= Hi.
 
 :- missing(matching, T), window(T, _, _), inside((matching, T), E), evident(E, _, _),
-   not harvestable(T).
+   not may_be_empty(T).
+may_be_empty(T) :- harvestable(T).
+may_be_empty(T) :- open_slot(T), not filled_above(T).
+filled_above(T) :- open_slot(T), truss(T, R), assign(_, T2), open_slot(T2), truss(T2, R2), R2 > R.
 
 #minimize { 1, D : outlier(D) }.
 

@@ -24,6 +24,8 @@
 %                             from another side.
 %   harvestable(T)            optional: T is a known truss of a revisited plant (revisit.lp):
 %                             evidence that it is not where H predicts it says it was harvested.
+%   open_slot(T)              optional: T is a slot a new truss may fill (revisit.lp): evidence
+%                             that nothing is where H predicts it says no new truss set there.
 %
 % Output
 %   refuted(H, E, T)          H is refuted because it leaves T missing and predicts T inside
@@ -32,6 +34,9 @@
 %   harvested(H, T)           H leaves harvestable T missing and T's predicted range was seen
 %                             empty (as refuted/3 would say for any other truss): under H, T is
 %                             gone, and no longer required (task.lp).
+%   unfilled(H, T)            likewise for open slot T: under H no new truss set there, and T
+%                             is no longer required. A truss sets above the one below it, so an
+%                             H that fills a slot above T is refuted instead (refuted/3).
 %   possible(H)               H is not refuted.
 %   looked_at(H, T)           a look covered the whole range H predicts for missing T (looking
 %                             there again would tell nothing new): a look all around, or
@@ -49,14 +54,20 @@
 #defined truss/2.
 #defined incomplete/2.
 #defined harvestable/1.
+#defined open_slot/1.
 
-refuted(H, E, T) :- missing(H, T), inside((H, T), E), evident(E, _, _), not paired(E),
-    not harvestable(T).
-refuted(H, E2, T) :- missing(H, T), inside((H, T), both(E1, E2)), evident(both(E1, E2), _, _),
-    not harvestable(T).
-% A known truss of a revisited plant that is not there is harvested, not a refutation.
-harvested(H, T) :- missing(H, T), inside((H, T), E), evident(E, _, _), harvestable(T).
+% H leaves T missing where region E (the second of two one-sided looks) was seen empty.
+absent(H, T, E) :- missing(H, T), inside((H, T), E), evident(E, _, _), not paired(E).
+absent(H, T, E2) :- missing(H, T), inside((H, T), both(E1, E2)), evident(both(E1, E2), _, _).
 paired(both(E1, E2)) :- evident(both(E1, E2), _, _).
+refuted(H, E, T) :- absent(H, T, E), not harvestable(T), not open_slot(T).
+% A known truss of a revisited plant that is not there is harvested, not a refutation; a slot
+% with nothing there holds no new truss - unless H fills a slot above it.
+harvested(H, T) :- absent(H, T, _), harvestable(T).
+filled_above(H, T) :- open_slot(T), truss(T, R), found(H, T2), open_slot(T2), truss(T2, R2),
+    R2 > R.
+unfilled(H, T) :- absent(H, T, _), open_slot(T), not filled_above(H, T).
+refuted(H, E, T) :- absent(H, T, E), open_slot(T), filled_above(H, T).
 refuted(H) :- refuted(H, _, _).
 looked_at(H, T) :- missing(H, T), inside((H, T), E), looked(E, _, _), not one_sided(E).
 looked_at(H, T) :-
@@ -73,6 +84,7 @@ cut_short(R) :- current(F), incomplete(F, R).
 
 #show refuted/3.
 #show harvested/2.
+#show unfilled/2.
 #show possible/1.
 #show looked_at/2.
 #show looked_from/3.

@@ -21,19 +21,25 @@
 %   lowering(Lo, Hi)          the plant model's lowering per day (tom:loweringPerDayMin/Max).
 %   slack(S)                  how far a measured centre may be off (a truss seen partly).
 %   model_spacing(Lo, Hi)     a spacing of the plant model between neighbouring trusses.
-%   slot(S)                   the IRI a new truss would get (above the top known truss).
+%   slot(S, K)                the IRI the K-th new truss would get (K = 1, 2, ...: the lowest
+%                             above the top known truss first), for K up to more than the
+%                             setting rate allows (days + 1: the shapes bound the rate to 1).
+%   setting(R)                optional: the most trusses the plant model sets per 1000 days
+%                             (tom:trussesSetPerDayMax); without it, one slot.
 %
 % Output (windows)
 %   instance_truss(T, Rank, Lo, Hi)   T is a truss of the plant now, Rank 1 the lowest, its
 %                             centre at heights [Lo, Hi]: its last height lowered by N days of
-%                             lowering, +- the slack. The slot gets the next rank, the model's
-%                             spacing above the top known truss, lowered alike.
+%                             lowering, +- the slack. The K-th open slot gets the K-th rank
+%                             above the top, K times the model's spacing above the top known
+%                             truss, lowered alike.
 %   instance_spacing(T1, T2, Lo, Hi)  T2 is the next truss above T1: known neighbours keep the
 %                             gap they were measured at (+- the slack) - a lowering moves every
 %                             truss by one shared offset, not each on its own, so a detection
 %                             off by more (a truss seen in part, its centre towards the part
 %                             seen) is no localisation of that truss, and the task looks for it
-%                             again; the slot lies the model's spacing above the top.
+%                             again; the first open slot lies the model's spacing above the top,
+%                             each next one the model's spacing above the one before.
 %   instance_radial(T, Lo, Hi)  known T's centre lies [Lo, Hi] from the stem axis: where it was
 %                             measured, +- the slack less the tolerance (which the association
 %                             adds again: in all, the slack); +- twice the slack if it was
@@ -44,18 +50,25 @@
 %                             localisation of that truss, and the task looks for it again.
 %   harvestable(T)            known truss T may be gone: a look that could see it and saw
 %                             nothing in its window says harvested (hypotheses.lp).
-%   instance_required(T)      the task must localise known truss T (or find it harvested); a new
-%                             truss is required once a revision knows it.
-%   slot(S)                   as given: the region scan covers its window too.
+%   instance_required(T)      the task must localise known truss T (or find it harvested), and
+%                             fill open slot T (or see it unfilled, hypotheses.lp): a new truss
+%                             hidden by a leaf is looked for, not missed.
+%   open_slot(S)              S may hold a new truss: a truss sets every 1 / rate days at most, so
+%                             in N days at most floor(N * rate) + 1 of them (the first may have
+%                             set just after the last visit). The region scan covers its window
+%                             too, and checks it to be seen clear (skills/scan.py).
 %
 % Input (changes)
 %   known(T, Z)               as above: the revision before.
 %   measured(T, Z)            the concluded visit localised truss T at height Z.
 %   slack(S)                  as above.
+%   open_slot(S)              optional: the visit looked for a new truss S (as output above).
 %
 % Output (changes)
 %   harvested(T)              known T is not in the conclusion (it concluded T harvested).
 %   appeared(T)               T is in the conclusion and was not known: a new truss.
+%   no_new_truss(S)           open slot S is not in the conclusion (it concluded S unfilled): no
+%                             new truss set there - a finding, not a harvest.
 %   lowered(D)                the plant was lowered by D: the mean of the known trusses' moves.
 %   strays(T)                 T moved by more than twice the slack from that shared offset: the
 %                             visit is no coherent revision of the one before.
@@ -69,7 +82,9 @@
 #defined lowering/2.
 #defined slack/1.
 #defined model_spacing/2.
-#defined slot/1.
+#defined slot/2.
+#defined setting/1.
+#defined open_slot/1.
 #defined measured/2.
 
 % --- windows ---------------------------------------------------------------------------------
@@ -84,12 +99,17 @@ sp(Lo, Hi) :- Lo = #min { L : model_spacing(L, _) }, Hi = #max { H : model_spaci
     model_spacing(_, _).
 
 instance_truss(T, R, Z - D - S, Z - C + S) :- known(T, Z), rank(T, R), drift(C, D), slack(S).
-instance_truss(New, R + 1, Z + L - D - S, Z + H - C + S) :-
-    slot(New), top(T, Z), rank(T, R), sp(L, H), drift(C, D), slack(S).
+slots(N * R / 1000 + 1) :- days(N), setting(R).
+slots(1) :- days(_), not setting(_).
+open_slot(New) :- slot(New, K), slots(M), K <= M, top(_, _), sp(_, _).
+instance_truss(New, R + K, Z + K * L - D - S, Z + K * H - C + S) :-
+    open_slot(New), slot(New, K), top(T, Z), rank(T, R), sp(L, H), drift(C, D), slack(S).
 
 instance_spacing(T1, T2, Z2 - Z1 - S, Z2 - Z1 + S) :-
     next_up(T1, T2), known(T1, Z1), known(T2, Z2), slack(S).
-instance_spacing(T, New, L, H) :- slot(New), top(T, _), sp(L, H).
+instance_spacing(T, New, L, H) :- open_slot(New), slot(New, 1), top(T, _), sp(L, H).
+instance_spacing(Below, New, L, H) :-
+    open_slot(New), slot(New, K), slot(Below, K - 1), open_slot(Below), sp(L, H).
 
 tol(X) :- X = #max { T : tolerance(T) ; 0 }.
 in_part(T) :- known_tomatoes(T, N), fewest(M), N < M.
@@ -99,12 +119,14 @@ instance_radial(T, R - W + X, R + W - X) :- known_radial(T, R), radial_slack(T, 
 
 harvestable(T) :- known(T, _).
 instance_required(T) :- known(T, _).
+instance_required(S) :- open_slot(S).
 
 % --- changes ---------------------------------------------------------------------------------
 
 seen(T) :- measured(T, _).
 harvested(T) :- known(T, _), not seen(T).
 appeared(T) :- measured(T, _), not known(T, _).
+no_new_truss(S) :- open_slot(S), not seen(S).
 move(T, Z0 - Z) :- known(T, Z0), measured(T, Z).
 lowered(S / N) :- S = #sum { M, T : move(T, M) }, N = #count { T : move(T, _) }, N > 0.
 strays(T) :- move(T, M), lowered(D), slack(S), M - D > 2 * S.
@@ -115,8 +137,9 @@ strays(T) :- move(T, M), lowered(D), slack(S), D - M > 2 * S.
 #show instance_radial/3.
 #show harvestable/1.
 #show instance_required/1.
-#show slot/1.
+#show open_slot/1.
 #show harvested/1.
 #show appeared/1.
+#show no_new_truss/1.
 #show lowered/1.
 #show strays/1.

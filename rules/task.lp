@@ -18,6 +18,8 @@
 %   skill_left                optional: a skill is planned (skill_plan.lp).
 %   harvested(H, T)           optional: under H, required truss T was harvested (hypotheses.lp):
 %                             it is no longer required.
+%   unfilled(H, T)            optional: under H, required slot T holds no new truss
+%                             (hypotheses.lp): it is no longer required either.
 %
 % Output
 %   done_with(H)              concluded H associates every required truss.
@@ -40,9 +42,11 @@
 #defined current/1.
 #defined unconfirmed/2.
 #defined harvested/2.
+#defined unfilled/2.
 
 covers(H, T) :- assoc(H, _, T).
 covers(H, T) :- harvested(H, T).
+covers(H, T) :- unfilled(H, T).
 lacks(H) :- concluded(H), required(T), not covers(H, T).
 lacks(H) :- concluded(H), unconfirmed(H, _).
 stopped :- cut_short(_).

@@ -245,6 +245,7 @@ def _changes_found(outcome: RevisionOutcome) -> dict[str, Any]:
     return {"revision": None if outcome.revision is None else outcome.revision.value,
             "harvested": sorted(local_name(t) for t in changes.harvested),
             "new": sorted(local_name(t) for t in changes.new),
+            "no_new": sorted(local_name(t) for t in changes.no_new),
             "lowered": None if changes.lowered is None else round(changes.lowered, 4),
             "reason": outcome.reason}
 

@@ -16,9 +16,10 @@ keep the model's spacings) and ``rules/revisit.lp`` finds no truss that moved on
 The next task on the plant starts from the current revision: :meth:`Instances.trusses`,
 :meth:`Instances.spacings` and :meth:`Instances.required_trusses` then give the known trusses
 with the narrow windows ``rules/revisit.lp`` derives (last height, lowered by the model's
-lowering per day over the days since, +- a tomato's radius), and a slot for a new truss above
-the top one; the association, the skill requests and the task rules read them as they read the
-model's. With no revision, they are the model's.
+lowering per day over the days since, +- a tomato's radius), and the slots new trusses may fill
+above the top one, as many as the model's setting rate allows in those days; the association,
+the skill requests and the task rules read them as they read the model's. With no revision,
+they are the model's.
 """
 
 from __future__ import annotations
@@ -113,6 +114,7 @@ class Changes:
     Attributes:
         harvested: the known trusses that are gone.
         new: the trusses that were not known.
+        no_new: the slots a new truss could have filled that the visit concluded unfilled.
         lowered: the shared offset every known truss moved down by (m), None without a
             revision before or with no known truss seen again.
         strays: known trusses that moved by more than the slack from that offset.
@@ -120,6 +122,7 @@ class Changes:
 
     harvested: tuple[NamedNode, ...] = ()
     new: tuple[NamedNode, ...] = ()
+    no_new: tuple[NamedNode, ...] = ()
     lowered: float | None = None
     strays: tuple[NamedNode, ...] = ()
 
@@ -197,6 +200,10 @@ def revision_quads(
               Quad(change, RDF_TYPE, HG.Change, g)]
         if truss_iri is not None:
             q.append(Quad(change, HG.forObject, truss_iri, g))
+    for slot in changes.no_new:  # a finding, not a change: the model was not corrected there
+        check = NamedNode(f"{g.value}/check/no-new/{local_name(slot)}")
+        q += [Quad(g, HG.checked, check, g), Quad(check, RDF_TYPE, HG.NoNewTruss, g),
+              Quad(check, HG.forObject, slot, g)]
     if changes.lowered is not None:
         change = NamedNode(f"{g.value}/change/lowering")
         q += [Quad(g, HG.records, change, g), Quad(change, RDF_TYPE, HG.Lowering, g),
@@ -297,7 +304,8 @@ class Instances(Hypotheses, Measurements, Frames):
     def _window_facts(self, plant: str, revision: Revision,
                       known: Sequence[KnownTruss]) -> list[Fact]:
         """The facts of ``rules/revisit.lp``'s windows: the known trusses, the days since, the
-        model's lowering, spacings and slack, and the IRI a new truss would get."""
+        model's lowering, setting rate, spacings and slack, and the IRIs new trusses would get
+        (one more than a setting rate of one a day could fill: the rules take those it allows)."""
         when = self.visit_time or dt.datetime.now(dt.UTC)
         days = max(0, math.ceil((when - revision.visited) / DAY))
         model = super().trusses(plant)
@@ -305,8 +313,13 @@ class Instances(Hypotheses, Measurements, Frames):
         lowering = self.select("select_lowering", {"plant": plant_iri(plant)},
                                default_graph=[self.prior_graph(plant)])
         lo, hi = (real(lowering[0], "lo"), real(lowering[0], "hi")) if lowering else (0.0, 0.0)
-        facts = [fact("days", days), fact("lowering", _mm(lo), _mm(hi)), fact("slack", _mm(radius)),
-                 fact("slot", self._slot(plant).value)]
+        facts = [fact("days", days), fact("lowering", _mm(lo), _mm(hi)), fact("slack", _mm(radius))]
+        facts += [fact("slot", s.value, k) for k, s in enumerate(self._slots(plant, days + 1), 1)]
+        setting = self.select("select_truss_setting", {"plant": plant_iri(plant)},
+                              default_graph=[self.prior_graph(plant)])
+        if setting:
+            # trusses per 1000 days, as the rules count in integers
+            facts.append(fact("setting", _mm(real(setting[0], "rate"))))
         facts += [fact("known", t.iri.value, _mm(t.position[2])) for t in known]
         radial = self.stem_coordinates(plant, [self.to_robot_frame(plant, t.position)
                                                for t in known])
@@ -326,13 +339,14 @@ class Instances(Hypotheses, Measurements, Frames):
                   for s in super().spacings(plant)]
         return facts
 
-    def _slot(self, plant: str) -> NamedNode:
-        """The IRI the next new truss of ``plant`` gets: ``truss<k>`` under the plant, k one
-        more than the trusses the model and every revision ever named."""
+    def _slots(self, plant: str, count: int) -> list[NamedNode]:
+        """The IRIs the next ``count`` new trusses of ``plant`` get, in height order:
+        ``truss<k>`` under the plant, k counting on from the trusses the model and every
+        revision ever named."""
         names = {t.iri.value for t in super().trusses(plant)}
         for revision in self.revisions(plant):
             names |= {t.iri.value for t in self.known_trusses(revision.iri)}
-        return NamedNode(f"{plant_base(plant)}truss{len(names) + 1}")
+        return [NamedNode(f"{plant_base(plant)}truss{len(names) + k}") for k in range(1, count + 1)]
 
     def _instance_view(self, plant: str, revision: Revision) -> _View:
         known = self.known_trusses(revision.iri)
@@ -357,11 +371,11 @@ class Instances(Hypotheses, Measurements, Frames):
         return _View(revision.iri, trusses, sorted(spacings, key=lambda s: s.lower.value),
                      [NamedNode(str(t)) for (t,) in atoms(answer, "instance_required", 1)],
                      [NamedNode(str(t)) for (t,) in atoms(answer, "harvestable", 1)],
-                     [NamedNode(str(t)) for (t,) in atoms(answer, "slot", 1)])
+                     [NamedNode(str(t)) for (t,) in atoms(answer, "open_slot", 1)])
 
     def trusses(self, plant: str) -> list[ModelTruss]:
         """The trusses a task on ``plant`` looks for, lowest first: the known trusses of its
-        current revision in their windows and a slot for a new one, else the model's."""
+        current revision in their windows and the slots new ones may fill, else the model's."""
         view = self._view(plant)
         return super().trusses(plant) if view is None else list(view.trusses)
 
@@ -372,8 +386,9 @@ class Instances(Hypotheses, Measurements, Frames):
         return super().spacings(plant) if view is None else list(view.spacings)
 
     def required_trusses(self, plant: str) -> list[NamedNode]:
-        """The trusses the task must localise: every known truss (or find it harvested), else
-        the model's below the leaf-removal level."""
+        """The trusses the task must localise: every known truss (or find it harvested) and
+        every slot a new truss may fill (or see it unfilled), else the model's below the
+        leaf-removal level."""
         view = self._view(plant)
         return super().required_trusses(plant) if view is None else list(view.required)
 
@@ -391,8 +406,8 @@ class Instances(Hypotheses, Measurements, Frames):
                                            for t in self.known_trusses(current.iri)}
 
     def new_truss_slots(self, plant: str) -> list[NamedNode]:
-        """The trusses a new truss of a revisited plant would be (not required: looked for by
-        the region scan only); none without a revision."""
+        """The slots new trusses of a revisited plant may fill, lowest first: required, and
+        unfilled only where seen empty (``hypotheses.lp``); none without a revision."""
         view = self._view(plant)
         return [] if view is None else list(view.slots)
 
@@ -423,7 +438,7 @@ class Instances(Hypotheses, Measurements, Frames):
         for truss, detection in sorted(anchors.items(), key=lambda kv: kv[0].value):
             local = self.to_plant_frame(plant, detections[detection].position)
             measured.append(KnownTruss(truss, local, when, detection))
-        changes = self.changes(plant, known, measured)
+        changes = self.changes(plant, known, measured, self.new_truss_slots(plant))
         number = 1 if current is None else current.number + 1
         quads = revision_quads(
             plant, number, conclusion=conclusion_iri(task),
@@ -435,14 +450,16 @@ class Instances(Hypotheses, Measurements, Frames):
         return RevisionOutcome(instance_graph(plant, number), changes)
 
     def changes(self, plant: str, known: Sequence[KnownTruss],
-                measured: Sequence[KnownTruss]) -> Changes:
-        """What ``measured`` changed against ``known`` (``rules/revisit.lp``)."""
+                measured: Sequence[KnownTruss], slots: Sequence[NamedNode] = ()) -> Changes:
+        """What ``measured`` changed against ``known`` (``rules/revisit.lp``), and which of
+        ``slots`` (those the visit looked for new trusses in) it left unfilled."""
         if not known:
             return Changes()
         radius = max((t.tomato_radius_max or 0.0 for t in super().trusses(plant)), default=0.0)
         facts = [fact("slack", _mm(radius))]
         facts += [fact("known", t.iri.value, _mm(t.position[2])) for t in known]
         facts += [fact("measured", t.iri.value, _mm(t.position[2])) for t in measured]
+        facts += [fact("open_slot", s.value) for s in slots]
         answer = _solve_revisit(facts)
         lowered = atoms(answer, "lowered", 1)
         return Changes(
@@ -450,6 +467,8 @@ class Instances(Hypotheses, Measurements, Frames):
                                    key=lambda n: n.value)),
             new=tuple(sorted((NamedNode(str(t)) for (t,) in atoms(answer, "appeared", 1)),
                              key=lambda n: n.value)),
+            no_new=tuple(sorted((NamedNode(str(t)) for (t,) in atoms(answer, "no_new_truss", 1)),
+                                key=lambda n: n.value)),
             lowered=int(lowered[0][0]) / 1000.0 if lowered else None,
             strays=tuple(NamedNode(str(t)) for (t,) in atoms(answer, "strays", 1)))
 

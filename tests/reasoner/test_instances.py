@@ -58,12 +58,14 @@ def test_a_concluded_visit_is_revision_1_and_the_next_visit_looks_in_narrow_wind
     assert revision.revision == instance_graph(PLANT, 1)
     assert revision.changes == Changes()
     # three days on: each known truss within 0..90 mm below where it was, +- 35 mm; a slot above
+    # (at most 0.15 trusses a day: one new truss in three days), required unless seen empty
     memory_wm.visit_time = FIRST + dt.timedelta(days=3)
     windows = {t.name: (round(t.z_min, 3), round(t.z_max, 3)) for t in memory_wm.trusses(PLANT)}
     assert windows == {"truss1": (0.235, 0.395), "truss2": (0.455, 0.615),
                        "truss3": (0.675, 0.835), "truss4": (0.855, 1.115)}
     assert [t.value for t in memory_wm.required_trusses(PLANT)] == [
-        _truss("truss1"), _truss("truss2"), _truss("truss3")]
+        _truss("truss1"), _truss("truss2"), _truss("truss3"), _truss("truss4")]
+    assert [t.value for t in memory_wm.new_truss_slots(PLANT)] == [_truss("truss4")]
 
 
 def test_a_lowered_plant_is_one_shared_offset_and_revises_the_revision_before(
@@ -89,8 +91,10 @@ def test_harvested_below_and_new_on_top_are_found_recorded_and_no_longer_require
     assert outcome.status == "done"
     assert [t.value for t in revision.changes.harvested] == [_truss("truss1")]
     assert [t.value for t in revision.changes.new] == [_truss("truss4")]
+    assert revision.changes.no_new == ()
+    # the next visit looks for the known trusses, and for a new one above truss4
     assert [t.value for t in wm.required_trusses(PLANT)] == [
-        _truss("truss2"), _truss("truss3"), _truss("truss4")]
+        _truss("truss2"), _truss("truss3"), _truss("truss4"), _truss("truss5")]
     history = wm.truss_history(PLANT, NamedNode(_truss("truss1")))
     assert [(n, change) for n, _, _, change in history] == [(1, None), (2, "Harvest")]
     since = wm.changes_since(PLANT, FIRST + dt.timedelta(days=1))
@@ -144,7 +148,8 @@ def test_a_known_truss_seen_farther_from_the_stem_than_the_slack_is_not_localise
     outcome, revision = _visit(memory_wm, world, 3)
     assert outcome.status == "undetermined"
     assert revision.revision is None
-    assert world.calls == ["scan", "look_around"]
+    # a look for truss2, and one at the slot above truss3 (this scan checks no window clear)
+    assert world.calls == ["scan", "look_around", "look_around"]
 
 
 def _sides(request: SkillRequest) -> list[LookOption]:
@@ -170,7 +175,9 @@ def test_a_known_truss_behind_a_leaf_is_looked_for_from_one_side(memory_wm: Worl
     outcome = QueryMachine(memory_wm, PLANT, executors,  # type: ignore[arg-type]
                            look_options=_sides, planner="paper").run(task)
     assert outcome.status == "done"
-    assert views == ["side(-50)"]
+    # the known truss from one side; the slot above the top (this scan checks no window clear)
+    # from all around: no measurement says a new truss is seen from either side alone
+    assert views == ["side(-50)", None]
 
 
 def test_an_undetermined_visit_writes_no_revision(memory_wm: WorldModel) -> None:
@@ -299,10 +306,12 @@ def test_a_revisit_s_scan_checks_each_known_truss_where_it_hung_for_free_space(
     _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
     memory_wm.visit_time = FIRST + dt.timedelta(days=3)
     clear = scan_request(memory_wm, PLANT, scan, windows=True).clear
-    # the known trusses (not the slot): where they hung, over their windows, a tomato radius
-    # (35 mm) beyond; the seen-empty region is the window of truss centres itself
-    assert [(w.name, round(w.centre[0], 2), round(w.z_low, 3), round(w.z_high, 3), heights)
-            for w, heights in clear] == [
-        (_truss("truss1"), 0.87, 0.2, 0.43, pytest.approx((0.235, 0.395))),
-        (_truss("truss2"), 0.87, 0.42, 0.65, pytest.approx((0.455, 0.615))),
-        (_truss("truss3"), 0.87, 0.64, 0.87, pytest.approx((0.675, 0.835)))]
+    # the known trusses: where they hung, over their windows, a tomato radius (35 mm) beyond;
+    # the seen-empty region is the window of truss centres itself. The slot above: on the stem
+    # axis (x 0.95), as wide as a truss hangs from it (0.12 m) and its tomatoes
+    assert [(w.name, round(w.centre[0], 2), round(w.z_low, 3), round(w.z_high, 3),
+             round(w.half_width, 3), heights) for w, heights in clear] == [
+        (_truss("truss1"), 0.87, 0.2, 0.43, 0.035, pytest.approx((0.235, 0.395))),
+        (_truss("truss2"), 0.87, 0.42, 0.65, 0.035, pytest.approx((0.455, 0.615))),
+        (_truss("truss3"), 0.87, 0.64, 0.87, 0.035, pytest.approx((0.675, 0.835))),
+        (_truss("truss4"), 0.95, 0.82, 1.15, 0.155, pytest.approx((0.855, 1.115)))]

@@ -10,7 +10,7 @@ from rule_cases import answer, answers, run
 # a plant known with three trusses (mm above the stem base), seen 3 days ago; the model lowers
 # it by 0..30 mm a day, a tomato's radius is 35 mm, neighbouring trusses are 180..280 mm apart
 KNOWN = "known(t1, 300). known(t2, 520). known(t3, 740). slack(35). "
-WINDOWS = KNOWN + "days(3). lowering(0, 30). model_spacing(180, 280). slot(t4). "
+WINDOWS = KNOWN + "days(3). lowering(0, 30). model_spacing(180, 280). slot(t4, 1). slot(t5, 2). "
 
 WINDOW_CASES = [
     pytest.param(
@@ -20,13 +20,13 @@ WINDOW_CASES = [
         id="each-known-truss-its-last-height-lowered-by-the-days-since-plus-a-slot-above-the-top",
     ),
     pytest.param(
-        "known(t2, 520). known(t1, 300). slack(0). days(0). lowering(0, 30). slot(t9).",
+        "known(t2, 520). known(t1, 300). slack(0). days(0). lowering(0, 30). slot(t9, 1).",
         "instance_truss(t1,1,300,300) instance_truss(t2,2,520,520)",
         id="ranks-follow-the-heights-not-the-order-of-the-facts-and-no-slot-without-a-spacing",
     ),
     pytest.param(
         "known(t1, 300). slack(10). days(2). lowering(5, 20). model_spacing(200, 250). "
-        "model_spacing(180, 260). slot(t2).",
+        "model_spacing(180, 260). slot(t2, 1).",
         "instance_truss(t1,1,250,300) instance_truss(t2,2,430,560)",
         id="the-slot-spans-the-model-s-widest-spacing-above-the-one-known-truss",
     ),
@@ -69,7 +69,7 @@ def test_known_trusses_are_required_and_may_be_harvested() -> None:
     result = run("revisit", None, WINDOWS)
     assert answers(result, "harvestable", "instance_required") == {answer(
         "harvestable(t1) harvestable(t2) harvestable(t3) "
-        "instance_required(t1) instance_required(t2) instance_required(t3)")}
+        "instance_required(t1) instance_required(t2) instance_required(t3) instance_required(t4)")}
 
 
 CHANGE_CASES = [

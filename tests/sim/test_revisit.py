@@ -92,8 +92,8 @@ def test_the_plant_is_lowered_harvested_and_grows_from_visit_to_visit(tmp_path: 
 
 def test_the_shipped_revisit_scenarios_parse() -> None:
     shipped = sorted(REVISIT_DIR.glob("*.toml"))
-    assert [load_revisit(p).name for p in shipped] == ["R4", "R3"]
-    assert [len(load_revisit(p).visits) + 1 for p in shipped] == [4, 5]
+    assert [load_revisit(p).name for p in shipped] == ["R4", "RN", "R3"]
+    assert [len(load_revisit(p).visits) + 1 for p in shipped] == [4, 5, 5]
 
 
 def test_hypograph_revisit_finds_every_change_of_the_shipped_three_truss_plant(
