@@ -20,11 +20,14 @@ class FakeTruss:
 @dataclass
 class FakeWorld:
     """``reach_up_to``: a look's viewpoints above this height (robot frame z) are out of reach,
-    so the camera covers its requested range only up to there."""
+    so the camera covers its requested range only up to there. ``sees_clear``: the scan reports
+    each window it was asked to check (``request.clear``) seen empty where no truss, hidden or
+    not, hangs in it (as the rig's depth check does: a leaf in front is no clear view)."""
 
     trusses: list[FakeTruss]
     reachable: bool = True
     reach_up_to: float | None = None
+    sees_clear: bool = False
     calls: list[str] = field(default_factory=list)
 
     def scan(self, request: SkillRequest) -> ExecutionRecord:
@@ -35,8 +38,13 @@ class FakeWorld:
                  for i in range(n)]
         seen = [DetectionRecord(t.position, 0.02, t.tomatoes) for t in self.trusses
                 if not t.hidden_from_front and request.z_low - 0.1 <= t.position[2] <= request.z_high + 0.1]
-        return ExecutionRecord(skill=request.skill.iri, viewpoints=views, detections=seen,
-                               events=["completed"], covered=[(request.z_low, request.z_high)])
+        record = ExecutionRecord(skill=request.skill.iri, viewpoints=views, detections=seen,
+                                 events=["completed"], covered=[(request.z_low, request.z_high)])
+        if self.sees_clear:
+            record.empty = [heights for window, heights in request.clear
+                            if not any(window.z_low <= t.position[2] <= window.z_high
+                                       for t in self.trusses)]
+        return record
 
     def look_around(self, request: SkillRequest) -> ExecutionRecord:
         self.calls.append("look_around")

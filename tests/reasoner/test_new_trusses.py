@@ -59,3 +59,20 @@ def test_a_new_truss_behind_a_leaf_is_looked_for_and_found(memory_wm: WorldModel
     assert outcome.status == "done"
     assert world.calls == ["scan", "look_around"]
     assert _names(revision.changes.new) == [_truss("truss4")]
+
+
+def test_a_slot_the_scan_sees_clear_and_empty_needs_no_look_and_stays_empty_when_matched_again(
+        memory_wm: WorldModel) -> None:
+    _visit(memory_wm, _plant(0.36, 0.58, 0.80), 0)
+    world = _plant(0.32, 0.54, 0.76)
+    world.sees_clear = True
+    outcome, revision = _visit(memory_wm, world, 3)
+    assert (outcome.status, world.calls) == ("done", ["scan"])
+    assert _names(revision.changes.no_new) == [_truss("truss4")]
+    # truss2 behind a leaf: the look that finds it has the detections matched again, with the
+    # slot seen empty as evidence; a matching may leave the slot missing there
+    world = _plant(0.28, 0.50, 0.72, hidden=1)
+    world.sees_clear = True
+    outcome, revision = _visit(memory_wm, world, 6)
+    assert (outcome.status, world.calls) == ("done", ["scan", "look_around"])
+    assert _names(revision.changes.no_new) == [_truss("truss4")]
