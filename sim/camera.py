@@ -15,6 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from reasoner.errors import InputError
+from sim.backdrop import Backdrop
 from sim.bullet import p
 from skills.types import Intrinsics
 
@@ -67,14 +68,19 @@ class CameraModel:
         return self.intrinsics().fov()
 
     def render(
-        self, client: int, camera_pose: FloatArray, rng: np.random.Generator
+        self, client: int, camera_pose: FloatArray, rng: np.random.Generator,
+        backdrop: Backdrop | None = None,
     ) -> tuple[npt.NDArray[np.uint8], FloatArray]:
-        """Render colour and metric depth from ``camera_pose`` (4x4, OpenCV optical frame).
+        """Render colour and metric depth from ``camera_pose`` (4x4, OpenCV optical frame),
+        with ``backdrop``'s faces drawn in (:mod:`sim.backdrop`).
 
         Returns:
             ``(rgb, depth)``: HxWx3 uint8 and HxW metres, 0 where there is no return.
         """
-        rgb, buffer, _ = self._render(client, camera_pose, p.ER_NO_SEGMENTATION_MASK)
+        rgba, buffer, _ = self._render(client, camera_pose, p.ER_NO_SEGMENTATION_MASK)
+        if backdrop is not None:
+            backdrop.draw(camera_pose, self.intrinsics().fx, self.near, self.far, rgba, buffer)
+        rgb = rgba[:, :, :3]
         # In place, and standard normals scaled: the same numbers from the same draws as
         # ``depth + rng.normal(0, 1, shape) * sigma`` and ``rgb + rng.normal(0, noise, shape)``.
         depth = self.far * self.near / (self.far - (self.far - self.near) * buffer)
@@ -90,9 +96,14 @@ class CameraModel:
         noisy += rgb
         return np.clip(noisy, 0, 255, out=noisy).astype(np.uint8), depth
 
-    def segmentation(self, client: int, camera_pose: FloatArray) -> npt.NDArray[np.int32]:
-        """Body id per pixel (-1 for background) from ``camera_pose``; for tests and scoring."""
-        _, _, mask = self._render(client, camera_pose, 0)
+    def segmentation(self, client: int, camera_pose: FloatArray,
+                     backdrop: Backdrop | None = None) -> npt.NDArray[np.int32]:
+        """Body id per pixel (-1 for background) from ``camera_pose``, ``backdrop``'s faces
+        drawn in; for tests and scoring."""
+        rgba, buffer, mask = self._render(client, camera_pose, 0)
+        if backdrop is not None:
+            backdrop.draw(camera_pose, self.intrinsics().fx, self.near, self.far, rgba, buffer,
+                          mask)
         return mask
 
     def _render(
@@ -112,6 +123,6 @@ class CameraModel:
             lightDirection=[-0.6, 0.25, 1.0], lightAmbientCoeff=0.55, lightDiffuseCoeff=0.45,
             lightSpecularCoeff=0.05, physicsClientId=client)
         shape = (self.height, self.width)
-        rgb = np.asarray(rgba, dtype=np.uint8).reshape(*shape, 4)[:, :, :3]
+        rgba = np.asarray(rgba, dtype=np.uint8).reshape(*shape, 4)
         depth = np.asarray(buffer, dtype=np.float64).reshape(shape)
-        return rgb, depth, np.asarray(mask, dtype=np.int32).reshape(shape)
+        return rgba, depth, np.asarray(mask, dtype=np.int32).reshape(shape)

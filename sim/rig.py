@@ -71,7 +71,8 @@ class Rig:
         if self.config.gui:
             p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=self.client)
         self.arm = Arm(self.client, self.config.arm)
-        self.surroundings = build_surroundings(self.client, self.config.arm.pedestal_height)
+        self.surroundings, self.backdrop = build_surroundings(
+            self.client, self.config.arm.pedestal_height, backdrop=not self.config.gui)
         self.episode: Episode | None = None
         self.plant: PlantBodies | None = None
         self._rng = np.random.default_rng(0 if seed is None else seed)
@@ -104,7 +105,7 @@ class Rig:
         """
         self._check_open()
         actual = self.arm.camera_pose()
-        rgb, depth = self.config.camera.render(self.client, actual, self._rng)
+        rgb, depth = self.config.camera.render(self.client, actual, self._rng, self.backdrop)
         return RGBDImage(rgb=rgb, depth=depth, intrinsics=self.config.camera.intrinsics(),
                          camera_pose=actual @ self._calibration)
 
@@ -119,7 +120,7 @@ class Rig:
     def segmentation(self) -> npt.NDArray[np.int32]:
         """Body id per pixel from the current camera pose (-1: background). Tests only."""
         self._check_open()
-        return self.config.camera.segmentation(self.client, self.arm.camera_pose())
+        return self.config.camera.segmentation(self.client, self.arm.camera_pose(), self.backdrop)
 
     def visible_tomato_pixels(self) -> list[int]:
         """Per truss of the episode, how many pixels of its tomatoes the camera sees now."""

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from sim.backdrop import Backdrop, Face
 from sim.bullet import p
 from sim.episode import Episode, LeafInstance
 
@@ -18,6 +19,15 @@ LEAF_COLOR = (0.16, 0.48, 0.12, 1.0)
 FLOOR_COLOR = (0.55, 0.55, 0.52, 1.0)
 WALL_COLOR = (0.78, 0.80, 0.82, 1.0)
 PEDESTAL_COLOR = (0.30, 0.30, 0.32, 1.0)
+FLOOR = ((0.5, 0.0, -0.005), (2.5, 2.5, 0.005))
+"""Centre and half extents (m) of the floor: its top at z = 0."""
+WALL = ((2.6, 0.0, 1.0), (0.01, 2.5, 1.0))
+"""Centre and half extents (m) of the far wall behind the plant."""
+FLOOR_DRAWN = (134, 134, 127)
+"""The floor's top face as the camera's renderer draws it under the camera's light (measured
+from a render; ``tests/sim/test_backdrop.py`` checks it)."""
+WALL_DRAWN = (153, 158, 162)
+"""The wall's front face as the camera's renderer draws it (measured likewise)."""
 
 
 @dataclass(frozen=True)
@@ -48,14 +58,34 @@ class PlantBodies:
         return None
 
 
-def build_surroundings(client: int, pedestal_height: float) -> list[int]:
-    """Floor, a far wall behind the plant and the robot's pedestal; returns their ids."""
-    return [
-        _box(client, (0.5, 0.0, -0.005), (2.5, 2.5, 0.005), 0.0, FLOOR_COLOR),
-        _box(client, (2.6, 0.0, 1.0), (0.01, 2.5, 1.0), 0.0, WALL_COLOR),
-        _box(client, (0.0, 0.0, pedestal_height / 2), (0.15, 0.15, pedestal_height / 2), 0.0,
-             PEDESTAL_COLOR),
-    ]
+def build_surroundings(client: int, pedestal_height: float, *, backdrop: bool
+                       ) -> tuple[list[int], Backdrop | None]:
+    """Floor, a far wall behind the plant and the robot's pedestal; returns their ids.
+
+    With ``backdrop``, the floor and the wall are hidden from the renderer, and the
+    :class:`~sim.backdrop.Backdrop` returned draws them into the images instead (a GUI shows
+    them as bodies).
+    """
+    floor = _box(client, *FLOOR, 0.0, FLOOR_COLOR)
+    wall = _box(client, *WALL, 0.0, WALL_COLOR)
+    pedestal = _box(client, (0.0, 0.0, pedestal_height / 2),
+                    (0.15, 0.15, pedestal_height / 2), 0.0, PEDESTAL_COLOR)
+    if not backdrop:
+        return [floor, wall, pedestal], None
+    for body, color in ((floor, FLOOR_COLOR), (wall, WALL_COLOR)):
+        p.changeVisualShape(body, -1, rgbaColor=(*color[:3], 0.0), physicsClientId=client)
+    return [floor, wall, pedestal], Backdrop(
+        faces=(Face(2, FLOOR[0][2] + FLOOR[1][2], _extent(*FLOOR), FLOOR_DRAWN, floor),
+               Face(0, WALL[0][0] - WALL[1][0], _extent(*WALL), WALL_DRAWN, wall)),
+        room=((FLOOR[0][0] - FLOOR[1][0], WALL[0][0] - WALL[1][0]),
+              (-WALL[1][1], WALL[1][1]),
+              (FLOOR[0][2] + FLOOR[1][2], WALL[0][2] + WALL[1][2])))
+
+
+def _extent(center: tuple[float, float, float], half: tuple[float, float, float]
+            ) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
+    return ((center[0] - half[0], center[0] + half[0]), (center[1] - half[1], center[1] + half[1]),
+            (center[2] - half[2], center[2] + half[2]))
 
 
 def build_plant(client: int, episode: Episode) -> PlantBodies:
