@@ -627,7 +627,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--truss", help="Skill B: the model truss to look for (default: the lowest)")
     p.set_defaults(func=cmd_sim)
 
-    p = sub.add_parser("experiment", help="reproduce the paper's Table I and Fig. 9")
+    p = sub.add_parser("experiment", help="Table I and Fig. 9 over the shipped situations "
+                                          "(--planner paper reproduces the paper's)")
     p.add_argument("--situations", help="comma-separated situation names (default: all)")
     p.add_argument("--episodes", type=_natural("", least=1), metavar="N",
                    help="episodes per situation (default: the paper's numbers of tests)")

@@ -6,7 +6,9 @@ interrupted run resumes where it stopped and every figure can be recomputed from
 Skill-A-only rows come from the same episodes (the state after the first region scan). A failed
 episode is recorded with its error and counted apart, never dropped: its row's figures pool the
 episodes that ran (none: "—"), the table says how many failed and why, and ``hypograph
-experiment`` exits non-zero when every episode failed.
+experiment`` exits non-zero when every episode failed. The paper's Table I comes from its
+Algorithm 2, ``planner="paper"`` (``--planner paper``); the default planner is the
+information-gain one (:data:`reasoner.planning.DEFAULT_PLANNER`).
 """
 
 from __future__ import annotations
