@@ -176,6 +176,9 @@ def test_shipped_and_guide_models_stay_valid_and_coherent(path: Path) -> None:
                  "node <http://example.org/truss9>: a truss outside the plant's base IRI "
                  "<https://w3id.org/hypograph/plant/p/>; write its IRI relative to the file "
                  "(@prefix : <> .)", id="one truss with an absolute IRI"),
+    pytest.param(":plant tom:trussesSetPerDayMax 1.5 .", "node :plant, property "
+                 "tom:trussesSetPerDayMax: tom:trussesSetPerDayMax must be one decimal in [0, 1] "
+                 "trusses a day (value 1.5)", id="more than a truss a day"),
 ])
 def test_more_shapes_of_spacings_and_trusses(tmp_path: Path, change: str, first: str) -> None:
     path = tmp_path / "p.ttl"
