@@ -24,6 +24,7 @@ import numpy.typing as npt
 
 from sim.bullet import p
 from sim.camera import CameraModel
+from sim.culling import Culling, body_balls
 from sim.episode import Episode
 from sim.kinematics import axis_angle_matrix
 from sim.robot import Arm, ArmConfig
@@ -73,6 +74,10 @@ class Rig:
         self.arm = Arm(self.client, self.config.arm)
         self.surroundings, self.backdrop = build_surroundings(
             self.client, self.config.arm.pedestal_height, backdrop=not self.config.gui)
+        # a GUI shows every body; headless, the renderer is spared what the camera cannot see
+        self.culling = None if self.config.gui else Culling(
+            self.client, body_balls(self.client, self.arm.body)
+            + body_balls(self.client, self.surroundings[2]))
         self.episode: Episode | None = None
         self.plant: PlantBodies | None = None
         self._rng = np.random.default_rng(0 if seed is None else seed)
@@ -85,11 +90,16 @@ class Rig:
         seed by default): the rig is then as a new one built for ``episode`` would be."""
         self._check_open()
         if self.plant is not None:
+            if self.culling is not None:
+                self.culling.remove(self.plant.all())
             remove_plant(self.client, self.plant)
             self.plant = None
         self.arm.rest()
         self.episode = episode
         self.plant = build_plant(self.client, episode)
+        if self.culling is not None:
+            self.culling.add([ball for body in self.plant.all()
+                              for ball in body_balls(self.client, body)])
         self._rng = np.random.default_rng(episode.seed if seed is None else seed)
         self._calibration = _small_transform(self._rng, *self.config.hand_eye_error)
 
@@ -105,6 +115,7 @@ class Rig:
         """
         self._check_open()
         actual = self.arm.camera_pose()
+        self._cull(actual)
         rgb, depth = self.config.camera.render(self.client, actual, self._rng, self.backdrop)
         return RGBDImage(rgb=rgb, depth=depth, intrinsics=self.config.camera.intrinsics(),
                          camera_pose=actual @ self._calibration)
@@ -120,7 +131,9 @@ class Rig:
     def segmentation(self) -> npt.NDArray[np.int32]:
         """Body id per pixel from the current camera pose (-1: background). Tests only."""
         self._check_open()
-        return self.config.camera.segmentation(self.client, self.arm.camera_pose(), self.backdrop)
+        actual = self.arm.camera_pose()
+        self._cull(actual)
+        return self.config.camera.segmentation(self.client, actual, self.backdrop)
 
     def visible_tomato_pixels(self) -> list[int]:
         """Per truss of the episode, how many pixels of its tomatoes the camera sees now."""
@@ -141,6 +154,12 @@ class Rig:
     def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
                  traceback: TracebackType | None) -> None:
         self.close()
+
+    def _cull(self, pose: FloatArray) -> None:
+        if self.culling is not None:
+            camera = self.config.camera
+            self.culling.apply(pose, camera.intrinsics().fx, (camera.width, camera.height),
+                               camera.near, camera.far)
 
     def _check_open(self) -> None:
         if self.client < 0:

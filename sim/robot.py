@@ -8,6 +8,11 @@ puts the camera within the tolerances of the requested pose; otherwise it is rep
 unreachable and the arm stays where it was. The camera pose is always read back from pybullet's
 link state, so an image is rendered from where the camera really is, not from where it was asked
 to be.
+
+A move's outcome depends on the requested pose alone (each seed sets every joint before the
+solver starts), so an arm remembers each move it made, by the exact pose asked for: the next
+request of that pose (the same scan viewpoints, episode after episode of a worker) sets the
+joints it found without solving again.
 """
 
 from __future__ import annotations
@@ -65,6 +70,9 @@ class ArmConfig:
     ik: str = "pybullet"
     ik_iterations: int = 200
 
+
+MOVES_REMEMBERED = 10_000
+"""Moves an arm remembers (then it forgets them all and starts again)."""
 
 _REST_POSES = (
     (0.0, 0.6, 0.0, -1.2, 0.0, -1.5, 0.0),
@@ -128,6 +136,7 @@ class Arm:
         rng = np.random.default_rng(0)
         self._random_seeds = [rng.uniform(self.chain.lower, self.chain.upper)
                               for _ in range(self.config.restarts)]
+        self._moves: dict[tuple[Vec3, Vec3], tuple[FloatArray | None, MoveResult]] = {}
         self.rest()
 
     def rest(self) -> None:
@@ -159,6 +168,15 @@ class Arm:
         if rotation is None:
             return MoveResult(False, math.inf, math.inf,
                               "viewing direction is vertical or zero: image roll undefined")
+        key = ((*position,), (*look_at,))
+        known = self._moves.get(key)
+        if known is not None:
+            joints, result = known
+            if joints is not None:
+                self.set_joints(joints)
+            return result
+        if len(self._moves) >= MOVES_REMEMBERED:
+            self._moves.clear()
         target = np.eye(4)
         target[:3, :3] = rotation
         target[:3, 3] = position
@@ -175,13 +193,17 @@ class Arm:
         orientation_error = rotation_angle(actual[:3, :3], rotation)
         if (position_error <= self.config.position_tolerance
                 and orientation_error <= self.config.orientation_tolerance):
-            return MoveResult(True, position_error, orientation_error)
+            result = MoveResult(True, position_error, orientation_error)
+            self._moves[key] = (self.joint_values(), result)
+            return result
         self.set_joints(previous)
-        return MoveResult(
+        result = MoveResult(
             False, position_error, orientation_error,
             f"out of reach: best IK leaves {position_error * 100:.1f} cm and "
             f"{math.degrees(orientation_error):.1f} deg error",
         )
+        self._moves[key] = (None, result)
+        return result
 
     def _bullet_ik(self, tip_target: FloatArray, target: FloatArray,
                    seeds: list[FloatArray]) -> FloatArray:

@@ -36,6 +36,7 @@ def metres(camera: CameraModel, buffer: np.ndarray) -> np.ndarray:
 @pytest.fixture(scope="module")
 def rig():
     with Rig(load_scenario(find_scenario("2.1")).episode(0)) as rig:
+        rig.culling = None  # every body drawn: the backdrop alone is checked here
         yield rig
 
 
