@@ -6,11 +6,11 @@ Runs episodes of the shipped scenarios with ``sim.run.run_episode`` as a worker 
 it by content, in any process); ``--fresh`` builds a new rig per episode, as a single
 ``hypograph run`` does. Each episode's wall time is split into setup (scenario, world model
 with the ontology, plant model: loaded and validated, or remembered), rig (connecting to
-pybullet and loading the arm, or reloading the plant), simulation (moving the arm by IK and
-rendering RGB-D images), perception (tomato detection, tracking, clustering), world-model
-queries, rules (clingo decisions) and association (facts, solving, writing the hypotheses);
-"other" is the rest (ground truth, task records, the report). A second table times the setup
-parts alone, new against reused.
+pybullet and loading the arm, or reloading the plant), simulation (moves of the arm, by IK or
+to a pose it reached before, and images: rendering RGB-D images with their noise), perception
+(tomato detection, tracking, clustering), world-model queries, rules (clingo decisions) and
+association (facts, solving, writing the hypotheses); "other" is the rest (ground truth, task
+records, the report). A second table times the setup parts alone, new against reused.
 
     python bench/episode.py [--episodes 3] [--width 320] [--fresh] [--planner paper,infogain]
     python bench/episode.py --quick       # CI smoke: 1 episode of 2 situations, each planner
@@ -48,6 +48,8 @@ from sim.rig import Rig, RigConfig
 from sim.scenario import find_scenario, load_scenario, shipped_scenarios
 
 PARTS = ("setup", "rig", "simulation", "perception", "queries", "rules", "association")
+SIMULATION = ("moves", "images")
+"""The simulation's parts: moving the arm, rendering (with its noise)."""
 MEDIAN_TARGET = 0.25
 WALL_TARGET = 5.0
 
@@ -56,22 +58,23 @@ def episode_table(scenarios: list[Path], episodes: int, width: int, planner: str
                   ) -> list[float]:
     """Print the split per situation (medians of its episodes) with ``planner``; return every
     episode's wall."""
-    print("| situation | wall (s) | setup | rig | simulation | perception | queries | rules "
-          "| association | other | viewpoints | reasoning share |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| situation | wall (s) | setup | rig | simulation | moves | images | perception "
+          "| queries | rules | association | other | viewpoints | reasoning share |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     walls: list[float] = []
     for path in scenarios:
         name = load_scenario(path).name
         reports = [run_episode(path, i, width=width, planner=planner) for i in range(episodes)]
         runs = [r["seconds"] for r in reports]
-        med = {k: statistics.median(r[k] for r in runs) for k in ("total", *PARTS)}
+        med = {k: statistics.median(r[k] for r in runs) for k in ("total", *PARTS, *SIMULATION)}
         other = med["total"] - sum(med[k] for k in PARTS)
         reasoning = med["queries"] + med["rules"] + med["association"]
         walls += [r["total"] for r in runs]
         views = statistics.mean(r["viewpoints"] for r in reports)
-        ms = {k: f"{med[k] * 1000:.0f} ms" for k in PARTS}
+        ms = {k: f"{med[k] * 1000:.0f} ms" for k in (*PARTS, *SIMULATION)}
         print(f"| {name} | {med['total']:.2f} | {ms['setup']} | {ms['rig']} | "
-              f"{med['simulation']:.2f} s | {med['perception']:.2f} s | {ms['queries']} | "
+              f"{med['simulation']:.2f} s | {ms['moves']} | {ms['images']} | "
+              f"{med['perception']:.2f} s | {ms['queries']} | "
               f"{ms['rules']} | {ms['association']} | {other * 1000:.0f} ms | {views:.1f} | "
               f"{100 * reasoning / med['total']:.1f} % |")
     return walls

@@ -97,8 +97,8 @@ def run_episode(
 
     The report's ``seconds`` split the wall time: ``setup`` (scenario, world model, plant
     model), ``rig`` (building the rig, or reloading a worker's: :mod:`sim.worker`), then the
-    skills (``simulation``, ``perception``) and the reasoning (``queries``, ``rules``,
-    ``association``).
+    skills (``simulation``: ``moves`` of the arm and ``images`` rendered; ``perception``) and
+    the reasoning (``queries``, ``rules``, ``association``).
     """
     start = time.perf_counter()
     camera = CameraModel(width=width, height=width * 3 // 4)
@@ -123,6 +123,8 @@ def run_episode(
             "total": round(time.perf_counter() - start, 3),
             "skills": round(skills.seconds, 3),
             "simulation": round(skills.timed.seconds, 3),
+            "moves": round(sum(skills.timed.moves), 3),
+            "images": round(sum(skills.timed.captures), 3),
             "perception": round(skills.seconds - skills.timed.seconds, 3),
             "queries": round(result.timing.queries, 4),
             "rules": round(result.timing.rules, 4),
