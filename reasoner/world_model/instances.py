@@ -4,8 +4,9 @@ A robot comes back to a plant every few days. What a concluded visit measured be
 about that plant: revision ``n`` of its instance graph (``instance_graph(plant, n)``, whose IRI is
 also the revision's) holds the trusses it has (stable IRIs under the plant: a truss keeps its
 IRI when the ones below it are harvested), their measured positions in the plant frame with the
-time of the visit, and what changed against the revision before (``hg:Harvest``,
-``hg:NewTruss``, ``hg:Lowering``). Each revision is ``prov:wasDerivedFrom`` the conclusion it came
+time of the visit, what changed against the revision before (``hg:Harvest``,
+``hg:NewTruss``, ``hg:Lowering``) and the slots where no new truss set (``hg:NoNewTruss``, a
+finding, not a change). Each revision is ``prov:wasDerivedFrom`` the conclusion it came
 from and ``prov:wasRevisionOf`` the one before; the current revision is the one no other
 revises. Nothing is overwritten or deleted.
 
