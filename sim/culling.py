@@ -10,6 +10,7 @@ pixel as it was; :class:`Culling` hides those and shows the rest again, with the
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,7 +55,7 @@ def body_balls(client: int, body: int) -> list[Ball]:
         elif kind == p.GEOM_CYLINDER:  # length, radius
             radius = math.hypot(dimensions[0] / 2, dimensions[1])
         elif kind == p.GEOM_MESH:
-            radius = mesh_radius(mesh.decode(), dimensions)
+            radius = mesh_radius(mesh.decode(), tuple(dimensions))
         else:
             raise ValueError(f"body {body} link {link}: no bounding ball for shape type {kind}")
         if link < 0:
@@ -64,8 +65,10 @@ def body_balls(client: int, body: int) -> list[Ball]:
     return balls
 
 
+@functools.lru_cache(maxsize=64)
 def mesh_radius(path: str | Path, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> float:
-    """The largest distance of a Wavefront OBJ mesh's vertices from its origin (m)."""
+    """The largest distance of a Wavefront OBJ mesh's vertices from its origin (m); read once
+    per process (the arm's eight meshes take about 12 ms)."""
     largest = 0.0
     with open(path, encoding="utf-8", errors="replace") as mesh:
         for line in mesh:
