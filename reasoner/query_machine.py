@@ -420,7 +420,8 @@ class QueryMachine:
         option = self._options.get(str(views[0][0]))
         if option is None:
             raise RuleError(f"the rules chose the viewpoints {views[0][0]}, which no look offered")
-        return dataclasses.replace(request, azimuths=option.azimuths, views=option.name)
+        return dataclasses.replace(request, azimuths=option.azimuths,
+                                   elevations=option.elevations, views=option.name)
 
     def _one_side(self, request: SkillRequest, d: _Decision,
                   look: tuple[str, str]) -> SkillRequest:
@@ -431,7 +432,8 @@ class QueryMachine:
         used = {str(v) for h, t, v in d.get("looked_from", 3) if (str(h), str(t)) == look}
         for option in self.look_options(request):
             if option.name.startswith("side(") and option.name not in used:
-                return dataclasses.replace(request, azimuths=option.azimuths, views=option.name)
+                return dataclasses.replace(request, azimuths=option.azimuths,
+                                           elevations=option.elevations, views=option.name)
         return request
 
     def reobservations(

@@ -206,31 +206,47 @@ class RigSkills:
             options["tolerance"] = tomato
         if request.azimuths is not None:
             options["azimuths"] = request.azimuths
+        if request.elevations is not None:
+            options["elevations"] = request.elevations
         return LookAroundConfig(stem_axis=request.stem_axis, target=request.target,
                                 z_low=request.z_low, z_high=request.z_high, fov=self.rig.fov(),
                                 **options)
 
     def look_options(self, request: SkillRequest) -> list[LookOption]:
         """The viewpoint sets a targeted look at ``request`` may use: all its viewpoints
-        (``arc``), or each alone (``side(D)``), with the positions the camera would visit and
-        the heights at which it would report a truss (geometry only: nothing moves)."""
+        (``arc``), each alone (``side(D)``), and each alone from the look's higher camera heights
+        (``above(D)``: its reach alternatives above the target, aimed down at it), with the
+        positions the camera would visit and the heights at which it would report a truss
+        (geometry only: nothing moves)."""
         config = self.look_config(request)
         views = LookAroundSkill(self.perception(request)).plan(config)
         seen, half = config.standoff - config.near_side, config.fov[1] / 2
         region = (config.z_low - config.tolerance, config.z_high + config.tolerance)
+        target = config.target[2]
 
-        def option(name: str, keep: list[int]) -> LookOption:
-            positions = tuple(views[i].candidates[0][0] for i in keep)
-            bands = [(p[2] - seen * math.tan(half), p[2] + seen * math.tan(half))
-                     for p in positions]
+        def band(position: Vec3) -> tuple[float, float]:
+            # the heights seen a distance ``seen`` in front of a camera aimed at the target
+            pitch = math.atan2(target - position[2], config.standoff)
+            return (position[2] + seen * math.tan(pitch - half),
+                    position[2] + seen * math.tan(pitch + half))
+
+        def option(name: str, keep: list[int], level: int = 0,
+                   elevations: tuple[float, ...] | None = None) -> LookOption:
+            positions = tuple(views[i].candidates[level][0] for i in keep)
+            bands = [band(p) for p in positions]
             low = max(region[0], min(b[0] for b in bands))
             high = min(region[1], max(b[1] for b in bands))
             return LookOption(name, tuple(config.azimuths[i] for i in keep), positions,
-                              (low, max(low, high)))
+                              (low, max(low, high)), elevations)
 
         out = [option("arc", list(range(len(views))))]
         if len(views) > 1:
             out += [option(f"side({round(math.degrees(a))})", [i])
+                    for i, a in enumerate(config.azimuths)]
+        higher = [k for k, e in enumerate(config.elevations) if e > 0]
+        if higher:
+            up = tuple(config.elevations[k] for k in higher)
+            out += [option(f"above({round(math.degrees(a))})", [i], higher[0], up)
                     for i, a in enumerate(config.azimuths)]
         return out
 

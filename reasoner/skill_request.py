@@ -48,8 +48,9 @@ class SkillRequest:
     for a look); a value the model does not state is None, and the executor falls back to its
     skill's own default. ``bands`` (robot-frame heights) narrows a scan to the windows where the
     model's trusses can be; ``azimuths`` (radians about the stem, 0 towards the robot) narrows a
-    look to some of its viewpoints, as the information-gain planner chose, and ``views`` names
-    them as the rules do (``side(-50)``); ``confirms`` is the weak detection a look is aimed at,
+    look to some of its viewpoints, as the information-gain planner chose, ``elevations`` (m above
+    the target) to the camera heights it tries there, and ``views`` names them as the rules do
+    (``side(-50)``, ``above(50)``); ``confirms`` is the weak detection a look is aimed at,
     to see its truss better (``rules/quality.lp``). ``others`` are where the detections are
     (robot frame) that ``hypothesis`` matches to other trusses than ``truss``.
     ``clear`` pairs each window a scan checks
@@ -70,6 +71,7 @@ class SkillRequest:
     shape: TrussShape = TrussShape()
     bands: tuple[tuple[float, float], ...] | None = None
     azimuths: tuple[float, ...] | None = None
+    elevations: tuple[float, ...] | None = None
     views: str | None = None
     confirms: NamedNode | None = None
     others: tuple[Vec3, ...] = ()
@@ -81,8 +83,9 @@ class LookOption:
     """One set of viewpoints a targeted look may visit: what the information-gain planner weighs.
 
     Attributes:
-        name: how the rules call it: ``arc`` (all the look's viewpoints) or ``side(D)`` (the one
-            at azimuth D degrees about the stem, 0 towards the robot).
+        name: how the rules call it: ``arc`` (all the look's viewpoints), ``side(D)`` (the one
+            at azimuth D degrees about the stem, 0 towards the robot) or ``above(D)`` (that one
+            from the look's higher camera heights, aimed down at the target: over a leaf).
         azimuths: the look's azimuths (radians) it keeps.
         positions: the camera positions it visits, in order (robot frame, m).
         found: robot-frame heights at which the look would report a truss centre: the requested
@@ -93,6 +96,8 @@ class LookOption:
     azimuths: tuple[float, ...]
     positions: tuple[Vec3, ...]
     found: tuple[float, float]
+    elevations: tuple[float, ...] | None = None
+    """The camera heights above the target (m) it tries, in order; None: the look's own."""
 
 
 def _stem_axis(wm: WorldModel, plant: str) -> tuple[float, float]:

@@ -13,8 +13,9 @@
 %   looked(E, Lo, Hi)         optional: a targeted look E covered heights [Lo, Hi].
 %   empty(E, Lo, Hi)          optional: and saw no truss there.
 %   view_set(E, V)            optional: the look of E used viewpoint set V: arc (all the look's
-%                             viewpoints, around the truss) or side(D) (one viewpoint, from
-%                             azimuth D degrees). A region without one counts as arc: so does
+%                             viewpoints, around the truss), side(D) (one viewpoint, from
+%                             azimuth D degrees) or above(D) (that one from higher up, aimed
+%                             down: one side too). A region without one counts as arc: so does
 %                             the window of a known truss that a region scan saw empty and
 %                             clear from the front - the depth there reached where the truss
 %                             hung, nothing nearer (skills/scan.py) - so no leaf hid it.
@@ -42,6 +43,7 @@ range_lo((H, T), Lo) :- predicted(H, T, Lo, _).
 range_hi((H, T), Hi) :- predicted(H, T, _, Hi).
 
 one_sided(E) :- view_set(E, side(_)).
+one_sided(E) :- view_set(E, above(_)).
 evident(E, Lo, Hi) :- empty(E, Lo, Hi), not one_sided(E).
 sides(E1, E2) :- empty(E1, _, _), view_set(E1, side(A)), empty(E2, _, _), view_set(E2, side(B)), A < B.
 both_lo(E1, E2, Lo1) :- sides(E1, E2), empty(E1, Lo1, _), empty(E2, Lo2, _), Lo1 >= Lo2.

@@ -57,7 +57,8 @@
 %                             from one side that saw nothing leaves the other side to try).
 %
 % Output
-%   candidate((S, H, T, V))   a test that may be run: a look at missing T of H,
+%   candidate((S, H, T, V))   a test that may be run: a look at missing T of H (from above,
+%                             above(D), only once both sides were looked from in vain),
 %   candidate((S, confirm(D), V))  or a look that confirms detection D, weak or disputed.
 %   gain(C, G), cost(C, K)    its score: G/K is the uncertainty it removes per unit of cost.
 %   chosen((S, H, T, V))      the test to run now: look with S at T of H from viewpoint set V.
@@ -87,17 +88,29 @@
 #defined found_in/2.
 #defined region_of/2.
 #defined view_set/2.
+#defined looked_at/2.
 
 infogain :- planner(infogain).
 
 candidate((S, H, T, V)) :-
-    infogain, plan(S, H, T), look_option(H, T, V, _, _, _), not looked_from(H, T, V).
+    infogain, plan(S, H, T), look_option(H, T, V, _, _, _), not looked_from(H, T, V),
+    not elevated(V).
+% Both sides were looked from and H is still possible: neither look saw T's range empty (a leaf in
+% the way, or tomatoes there too few to make a truss). Look again from above, over what was in
+% the way: the same side from the look's higher camera heights, aimed down at the range.
+elevated(above(A)) :- look_option(_, _, above(A), _, _, _).
+elevated(above(A)) :- confirm_option(_, above(A), _).
+candidate((S, H, T, V)) :-
+    infogain, skill(S), capability(S, targeted_look), possible(H), missing(H, T), required(T),
+    looked_at(H, T), look_option(H, T, V, _, _, _), elevated(V), not looked_from(H, T, V),
+    not waiting.
+target(H, T, Lo, Hi) :- chosen((_, H, T, V)), elevated(V), predicted(H, T, Lo, Hi).
 region((S, H, T, V), Lo, Hi) :- candidate((S, H, T, V)), look_option(H, T, V, Lo, Hi, _).
 cost((S, H, T, V), K) :- candidate((S, H, T, V)), look_option(H, T, V, _, _, K).
 
 candidate((S, confirm(D), V)) :-
     infogain, skill(S), capability(S, targeted_look), confirmable(D), not checked(D),
-    not waiting, confirm_option(D, V, _), not found_from(D, V).
+    not waiting, confirm_option(D, V, _), not found_from(D, V), not elevated(V).
 % the viewpoints that saw D weak would see it so again: a confirming look comes from elsewhere
 found_from(D, V) :- found_in(D, E), region_of(R, E), view_set(R, V).
 cost((S, confirm(D), V), K) :- candidate((S, confirm(D), V)), confirm_option(D, V, K).

@@ -74,6 +74,10 @@ class Perception(Protocol):
         """Cluster the current tracks into truss detections."""
         ...
 
+    def unknown_tomatoes(self) -> list[Vec3]:
+        """The current tracks that are not tomatoes known to be other trusses'."""
+        ...
+
 
 ConfigT = TypeVar("ConfigT")
 

@@ -10,11 +10,11 @@ up and reported.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from skills.base import PlannedView, Skill, check_finite
+from skills.base import CameraRig, PlannedView, Skill, check_finite
 from skills.errors import SkillError
-from skills.types import Event, TrussDetection, Vec3
+from skills.types import Event, SkillResult, TrussDetection, Vec3
 
 
 @dataclass(frozen=True)
@@ -81,6 +81,17 @@ class LookAroundSkill(Skill[LookAroundConfig]):
                                                config.fov[1] / 2)))
         return views
 
+    def execute(self, rig: CameraRig) -> SkillResult:
+        """The look, and what it can say of its region: where it tracked a tomato of no other
+        truss (``perception.unknown_tomatoes``) but detected no truss, something is there - a truss seen in
+        part, its cluster too small to count - so the look reports nothing as covered (no
+        negative evidence), though it saw no truss."""
+        result = super().execute(rig)
+        if Event.NOTHING_SEEN in result.events and any(
+                self._in_region(t) for t in self.perception.unknown_tomatoes()):
+            return replace(result, covered_z=None, covered_bands=())
+        return result
+
     def outcome_events(
         self, detections: tuple[TrussDetection, ...], covered_z: tuple[float, float] | None
     ) -> list[str]:
@@ -100,7 +111,10 @@ class LookAroundSkill(Skill[LookAroundConfig]):
 
     def in_region(self, detection: TrussDetection) -> bool:
         """True if ``detection`` lies near the stem within the predicted height range."""
+        return self._in_region(detection.position)
+
+    def _in_region(self, position: Vec3) -> bool:
         c = self.config
-        x, y, z = detection.position
+        x, y, z = position
         near = math.hypot(x - c.stem_axis[0], y - c.stem_axis[1]) <= c.radius
         return near and c.z_low - c.tolerance <= z <= c.z_high + c.tolerance

@@ -178,6 +178,12 @@ class TrussPerception:
         """Centres of the current tomato tracks."""
         return [t.position for t in self._tracker.tracks()]
 
+    def unknown_tomatoes(self) -> list[Vec3]:
+        """The tracks that are not a tomato known to be another truss's (within ``known_gate``
+        of one of ``known``)."""
+        return [t for t in self.tomatoes()
+                if not any(math.dist(t, k) < self.known_gate for k in self.known)]
+
     def trusses(self) -> list[TrussDetection]:
         """The tracks clustered into truss detections."""
         return cluster_trusses(self.tomatoes(), distance=self.cluster_distance,

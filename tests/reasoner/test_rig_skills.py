@@ -142,3 +142,27 @@ def test_a_tomato_is_known_as_another_truss_s_within_the_smallest_tomato_s_diame
     look = look_request(wm, plant, {s.capability: s for s in wm.skills()}["TargetedLook"],
                         wm.trusses(plant)[1].iri, (0.50, 0.70))
     assert RigSkills(_OutOfReach()).perception(look).known_gate == pytest.approx(0.04)
+
+
+def test_a_look_offers_each_side_from_above_from_its_higher_reach_alternatives() -> None:
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
+    rig = RigSkills(_OutOfReach())
+    request = look_request(wm, plant, skill, wm.trusses(plant)[1].iri, (0.55, 0.65))
+    options = {o.name: o for o in rig.look_options(request)}
+    assert sorted(options) == ["above(-50)", "above(50)", "arc", "side(-50)", "side(50)"]
+    higher = tuple(e for e in rig.look_config(request).elevations if e > 0)
+    for azimuth in (-50, 50):
+        side, above = options[f"side({azimuth})"], options[f"above({azimuth})"]
+        assert above.azimuths == side.azimuths and above.elevations == higher
+        assert side.elevations is None
+        # the same place about the stem, higher up, aimed down at the range: it still sees it
+        assert above.positions[0][:2] == pytest.approx(side.positions[0][:2])
+        assert above.positions[0][2] == pytest.approx(side.positions[0][2] + higher[0])
+        assert above.found[0] <= 0.55 and above.found[1] >= 0.65
+    # the look from above tries those camera heights, and only those
+    chosen = dataclasses.replace(request, azimuths=options["above(50)"].azimuths,
+                                 elevations=options["above(50)"].elevations)
+    assert rig.look_config(chosen).elevations == higher

@@ -72,6 +72,13 @@ CASES = [
         "looked_from(h2,truss1,arc)",
         id="a-look-all-around-is-evidence-alone",
     ),
+    pytest.param(
+        # from above one side is still one side: a leaf may hide the truss from there too
+        TWO + "looked(u0, 260, 320). empty(u1, 262, 318). view_set(u0, above(50)). "
+              "view_set(u1, above(50)).",
+        "possible(h1) possible(h2) looked_from(h2,truss1,above(50))",
+        id="a-look-from-above-one-side-is-no-evidence-alone",
+    ),
 ]
 
 

@@ -117,6 +117,44 @@ CASES = [
         id="a-disputed-detection-measured-again-splits-the-matchings",
     ),
     pytest.param(
+        # the look from above costs less than the other side, but is not run while a side is left
+        ONE + "looked_from(h1, t2, side(-50)). look_option(h1, t2, side(50), 480, 720, 400). "
+              "look_option(h1, t2, above(-50), 480, 720, 300).",
+        "chosen((look,h1,t2,side(50))) next(look,h1,t2) views(side(50)) skill_left score(100,400)",
+        id="a-look-from-above-waits-until-both-sides-were-looked-from",
+    ),
+    pytest.param(
+        # both sides looked from, and t2 neither found nor seen empty there: h1 stands, and a
+        # look from above, over what was in the way, is the test left
+        ONE + "looked_at(h1, t2). looked_from(h1, t2, side(-50)). looked_from(h1, t2, side(50)). "
+              "look_option(h1, t2, side(50), 480, 720, 400). "
+              "look_option(h1, t2, above(-50), 480, 720, 700). "
+              "look_option(h1, t2, above(50), 480, 720, 500).",
+        "chosen((look,h1,t2,above(50))) next(look,h1,t2) views(above(50)) skill_left score(100,500)",
+        id="both-sides-in-vain-then-a-look-from-above",
+    ),
+    pytest.param(
+        # a weak detection is confirmed from the other side, not from above (where nothing hid it)
+        ONE + "weak(d1). confirmable(d1). confirm_option(d1, side(50), 600). "
+              "confirm_option(d1, above(-50), 300).",
+        "chosen((look,confirm(d1),side(50))) confirm(look,d1,t1,h1) views(side(50)) "
+        "skill_left score(100,600)",
+        id="a-weak-detection-is-not-confirmed-from-above",
+    ),
+    pytest.param(
+        ONE + "looked_at(h1, t2). looked_from(h1, t2, above(50)). "
+              "look_option(h1, t2, above(50), 480, 720, 500).",
+        "",
+        id="a-look-from-above-is-not-repeated",
+    ),
+    pytest.param(
+        # a truss that is not required is not looked for from above either
+        ONE.replace("required(t2). ", "") + "looked_at(h1, t2). "
+        "look_option(h1, t2, above(50), 480, 720, 500).",
+        "",
+        id="no-look-from-above-for-a-truss-not-required",
+    ),
+    pytest.param(
         ONE + "done. look_option(h1, t2, side(-50), 480, 720, 400).",
         "",
         id="nothing-is-chosen-once-the-task-is-done",
@@ -128,6 +166,14 @@ CASES = [
 def test_choice(facts: str, expected: str) -> None:
     result = run(RULES, None, facts)
     assert answers(result, *SHOWN) == {answer(expected)}
+
+
+def test_a_look_from_above_is_aimed_at_the_range_the_hypothesis_predicts() -> None:
+    # the paper's plan/3 gives no target once both sides were looked from: the look from above
+    # brings its own, for the query machine to aim the look
+    facts = ONE + ("looked_at(h1, t2). looked_from(h1, t2, side(-50)). looked_from(h1, t2, side(50)). "
+                   "look_option(h1, t2, above(50), 480, 720, 500).")
+    assert answers(run(RULES, None, facts), "target") == {answer("target(h1,t2,500,700)")}
 
 
 def test_beyond_the_log_table_the_paper_choice_stands() -> None:

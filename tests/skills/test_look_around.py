@@ -58,6 +58,26 @@ def test_nothing_in_the_predicted_region_is_reported_as_nothing_seen(make_rig, m
     assert result.covered_z[0] < 0.34 and result.covered_z[1] > 0.46
 
 
+def test_tomatoes_in_the_region_too_few_for_a_truss_are_no_negative_evidence(make_rig, make_sphere):
+    # two tomatoes where the truss is predicted (the rest hidden): no truss to report, but the
+    # region was not seen empty either - a look that claims it empty would refute the truth
+    tomatoes = [make_sphere((0.87, -0.02, 0.40), 0.025), make_sphere((0.87, 0.03, 0.43), 0.025)]
+    skill = LookAroundSkill(TrussPerception(min_tomatoes=3))
+    skill.configure(config())
+    result = skill.execute(make_rig(spheres=tomatoes))
+    assert len(result.tomatoes) == 2 and result.detections == ()
+    assert Event.NOTHING_SEEN in result.events
+    assert result.covered_z is None and result.covered_bands == ()
+    # the same tomatoes known to be another truss's (seen at the edge of the look): they say
+    # nothing of the truss looked for, and the region counts as seen
+    known = tuple(t.center for t in tomatoes)
+    skill = LookAroundSkill(TrussPerception(min_tomatoes=3, known=known))
+    skill.configure(config())
+    result = skill.execute(make_rig(spheres=tomatoes))
+    assert Event.NOTHING_SEEN in result.events
+    assert result.covered_z is not None and result.covered_z[0] < 0.34 < 0.46 < result.covered_z[1]
+
+
 def test_only_the_truss_in_the_predicted_region_is_reported(make_rig, make_truss):
     # A truss beside the arc is seen too, from the side and partly; Skill B reports the truss it
     # looked for.
