@@ -208,6 +208,10 @@ class RigSkills:
             options["azimuths"] = request.azimuths
         if request.elevations is not None:
             options["elevations"] = request.elevations
+        if request.views is not None:
+            # the information-gain planner's look leaves out fragments (perception): it claims
+            # empty only where it tracked no tomato of no other truss
+            options["strict_empty"] = True
         return LookAroundConfig(stem_axis=request.stem_axis, target=request.target,
                                 z_low=request.z_low, z_high=request.z_high, fov=self.rig.fov(),
                                 **options)

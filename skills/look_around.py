@@ -38,6 +38,10 @@ class LookAroundConfig:
         fragment_share: of the clusters in the predicted region, one with fewer than this share
             of the largest one's tomatoes is a fragment of it (tomatoes the clustering split off,
             seen from the side behind the others) and is not reported.
+        strict_empty: a region counts as seen empty only if no tomato of no other truss was
+            tracked in it, not merely no truss detected (a look whose perception leaves out
+            small clusters as fragments must not claim empty where it saw part of a truss);
+            off, as Algorithm 1 has it, no detection in the region is negative evidence.
     """
 
     stem_axis: tuple[float, float]
@@ -52,6 +56,7 @@ class LookAroundConfig:
     radius: float = 0.2
     near_side: float = 0.10
     fragment_share: float = 0.5
+    strict_empty: bool = False
 
 
 class LookAroundSkill(Skill[LookAroundConfig]):
@@ -82,12 +87,12 @@ class LookAroundSkill(Skill[LookAroundConfig]):
         return views
 
     def execute(self, rig: CameraRig) -> SkillResult:
-        """The look, and what it can say of its region: where it tracked a tomato of no other
-        truss (``perception.unknown_tomatoes``) but detected no truss, something is there - a truss seen in
-        part, its cluster too small to count - so the look reports nothing as covered (no
-        negative evidence), though it saw no truss."""
+        """The look, and what it can say of its region: with ``strict_empty``, where it tracked
+        a tomato of no other truss (``perception.unknown_tomatoes``) but detected no truss,
+        something is there - a truss seen in part, its cluster too small to count - so the look
+        reports nothing as covered (no negative evidence), though it saw no truss."""
         result = super().execute(rig)
-        if Event.NOTHING_SEEN in result.events and any(
+        if self.config.strict_empty and Event.NOTHING_SEEN in result.events and any(
                 self._in_region(t) for t in self.perception.unknown_tomatoes()):
             return replace(result, covered_z=None, covered_bands=())
         return result

@@ -166,3 +166,16 @@ def test_a_look_offers_each_side_from_above_from_its_higher_reach_alternatives()
     chosen = dataclasses.replace(request, azimuths=options["above(50)"].azimuths,
                                  elevations=options["above(50)"].elevations)
     assert rig.look_config(chosen).elevations == higher
+
+
+def test_only_a_look_from_chosen_viewpoints_claims_empty_strictly() -> None:
+    # the information-gain planner's look leaves out fragments: where it tracked tomatoes it
+    # claims nothing empty; the paper planner's look, as Algorithm 1, counts no truss as empty
+    wm = WorldModel()
+    plant = wm.load_plant("three_truss")
+    wm.set_plant_pose(plant, [0.95, 0.0])
+    skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
+    rig = RigSkills(_OutOfReach())
+    every = look_request(wm, plant, skill, wm.trusses(plant)[1].iri, (0.50, 0.70))
+    assert not rig.look_config(every).strict_empty
+    assert rig.look_config(dataclasses.replace(every, views="side(-50)")).strict_empty

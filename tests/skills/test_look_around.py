@@ -63,16 +63,20 @@ def test_tomatoes_in_the_region_too_few_for_a_truss_are_no_negative_evidence(mak
     # region was not seen empty either - a look that claims it empty would refute the truth
     tomatoes = [make_sphere((0.87, -0.02, 0.40), 0.025), make_sphere((0.87, 0.03, 0.43), 0.025)]
     skill = LookAroundSkill(TrussPerception(min_tomatoes=3))
-    skill.configure(config())
+    skill.configure(config(strict_empty=True))
     result = skill.execute(make_rig(spheres=tomatoes))
     assert len(result.tomatoes) == 2 and result.detections == ()
     assert Event.NOTHING_SEEN in result.events
     assert result.covered_z is None and result.covered_bands == ()
+    # as Algorithm 1 has it (the paper planner's looks): no truss detected, the region is empty
+    skill.configure(config())
+    result = skill.execute(make_rig(spheres=tomatoes))
+    assert result.covered_z is not None and result.covered_z[0] < 0.34 < 0.46 < result.covered_z[1]
     # the same tomatoes known to be another truss's (seen at the edge of the look): they say
     # nothing of the truss looked for, and the region counts as seen
     known = tuple(t.center for t in tomatoes)
     skill = LookAroundSkill(TrussPerception(min_tomatoes=3, known=known))
-    skill.configure(config())
+    skill.configure(config(strict_empty=True))
     result = skill.execute(make_rig(spheres=tomatoes))
     assert Event.NOTHING_SEEN in result.events
     assert result.covered_z is not None and result.covered_z[0] < 0.34 < 0.46 < result.covered_z[1]
