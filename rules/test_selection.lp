@@ -89,6 +89,7 @@
 #defined region_of/2.
 #defined view_set/2.
 #defined looked_at/2.
+#defined covers/2.
 
 infogain :- planner(infogain).
 
@@ -97,13 +98,15 @@ candidate((S, H, T, V)) :-
     not elevated(V).
 % Both sides were looked from and H is still possible: neither look saw T's range empty (a leaf in
 % the way, or tomatoes there too few to make a truss). Look again from above, over what was in
-% the way: the same side from the look's higher camera heights, aimed down at the range.
+% the way: the same side from the look's higher camera heights, aimed down at the range. Not at
+% a truss the task no longer needs under H (task.lp covers/2: a known truss harvested, a slot for
+% a new truss seen empty).
 elevated(above(A)) :- look_option(_, _, above(A), _, _, _).
 elevated(above(A)) :- confirm_option(_, above(A), _).
 candidate((S, H, T, V)) :-
     infogain, skill(S), capability(S, targeted_look), possible(H), missing(H, T), required(T),
-    looked_at(H, T), look_option(H, T, V, _, _, _), elevated(V), not looked_from(H, T, V),
-    not waiting.
+    looked_at(H, T), not covers(H, T), look_option(H, T, V, _, _, _), elevated(V),
+    not looked_from(H, T, V), not waiting.
 target(H, T, Lo, Hi) :- chosen((_, H, T, V)), elevated(V), predicted(H, T, Lo, Hi).
 region((S, H, T, V), Lo, Hi) :- candidate((S, H, T, V)), look_option(H, T, V, Lo, Hi, _).
 cost((S, H, T, V), K) :- candidate((S, H, T, V)), look_option(H, T, V, _, _, K).

@@ -148,6 +148,12 @@ CASES = [
         id="a-look-from-above-is-not-repeated",
     ),
     pytest.param(
+        # a known truss seen harvested, or a slot for a new truss seen empty, is not needed
+        ONE + "looked_at(h1, t2). covers(h1, t2). look_option(h1, t2, above(50), 480, 720, 500).",
+        "",
+        id="no-look-from-above-at-a-truss-the-task-no-longer-needs",
+    ),
+    pytest.param(
         # a truss that is not required is not looked for from above either
         ONE.replace("required(t2). ", "") + "looked_at(h1, t2). "
         "look_option(h1, t2, above(50), 480, 720, 500).",
