@@ -18,7 +18,9 @@ records, the report). A second table times the setup parts alone, new against re
 Each planner (``--planner``, comma-separated; both by default) gets its own table, on the same
 episodes, and its own median.
 
-Targets: one episode ≤ 5 s wall on 2 cores; the median episode ≤ 0.25 s.
+Targets: one episode ≤ 5 s wall on 2 cores; the median episode of Table I ≤ 0.25 s (its situations
+weighted by their numbers of tests, as its 200 episodes mix them; the median over the whole
+sample, each situation alike, is printed beside it).
 """
 
 from __future__ import annotations
@@ -47,6 +49,8 @@ from sim.camera import CameraModel
 from sim.rig import Rig, RigConfig
 from sim.scenario import find_scenario, load_scenario, shipped_scenarios
 
+TABLE_I = ("1", "2.1", "2.2", "2.3", "3.1", "3.2", "3.3", "4")
+"""The paper's situations, whose 200 episodes make Table I."""
 PARTS = ("setup", "rig", "simulation", "perception", "queries", "rules", "association")
 SIMULATION = ("moves", "images")
 """The simulation's parts: moving the arm, rendering (with its noise)."""
@@ -55,13 +59,13 @@ WALL_TARGET = 5.0
 
 
 def episode_table(scenarios: list[Path], episodes: int, width: int, planner: str
-                  ) -> list[float]:
+                  ) -> dict[str, list[float]]:
     """Print the split per situation (medians of its episodes) with ``planner``; return every
-    episode's wall."""
+    episode's wall, by situation."""
     print("| situation | wall (s) | setup | rig | simulation | moves | images | perception "
           "| queries | rules | association | other | viewpoints | reasoning share |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    walls: list[float] = []
+    walls: dict[str, list[float]] = {}
     for path in scenarios:
         name = load_scenario(path).name
         reports = [run_episode(path, i, width=width, planner=planner) for i in range(episodes)]
@@ -69,7 +73,7 @@ def episode_table(scenarios: list[Path], episodes: int, width: int, planner: str
         med = {k: statistics.median(r[k] for r in runs) for k in ("total", *PARTS, *SIMULATION)}
         other = med["total"] - sum(med[k] for k in PARTS)
         reasoning = med["queries"] + med["rules"] + med["association"]
-        walls += [r["total"] for r in runs]
+        walls[name] = [r["total"] for r in runs]
         views = statistics.mean(r["viewpoints"] for r in reports)
         ms = {k: f"{med[k] * 1000:.0f} ms" for k in (*PARTS, *SIMULATION)}
         print(f"| {name} | {med['total']:.2f} | {ms['setup']} | {ms['rig']} | "
@@ -78,6 +82,28 @@ def episode_table(scenarios: list[Path], episodes: int, width: int, planner: str
               f"{ms['rules']} | {ms['association']} | {other * 1000:.0f} ms | {views:.1f} | "
               f"{100 * reasoning / med['total']:.1f} % |")
     return walls
+
+
+def table_i_median(walls: dict[str, list[float]], tests: dict[str, int]) -> float | None:
+    """The median episode of Table I estimated from the sample: each situation of the paper's
+    table (1-4) weighted by its number of tests (situation 1 has 60, the others 20), as the
+    200 episodes of ``hypograph experiment`` mix them; None if none was run.
+
+    Example: situation 1's episodes count three times each against 2.1's:
+        >>> table_i_median({"1": [0.1, 0.2], "2.1": [0.5, 0.6], "5.1": [9.0]},
+        ...                {"1": 60, "2.1": 20, "5.1": 20})
+        0.2
+    """
+    weighted = sorted((w, tests[name] / len(ws)) for name, ws in walls.items()
+                      if name in TABLE_I for w in ws)
+    if not weighted:
+        return None
+    half, seen = sum(weight for _, weight in weighted) / 2, 0.0
+    for wall, weight in weighted:
+        seen += weight
+        if seen >= half:
+            return wall
+    return weighted[-1][0]
 
 
 def _median_ms(action: Callable[[int], object], repeats: int) -> float:
@@ -153,12 +179,19 @@ def main() -> int:
         print()
     setup_table(scenarios[0], args.width, 3 if args.quick else 10)
     print(f"\nload average {os.getloadavg()[0]:.2f} at the end (1 minute)")
-    worst = max(max(w) for w in walls.values())
-    for planner, planner_walls in walls.items():
-        median = statistics.median(planner_walls)
-        print(f"\n{planner}: median episode {median:.2f} s, slowest {max(planner_walls):.2f} s")
-        print(f"{'PASS' if median <= MEDIAN_TARGET else 'FAIL'}: median episode ≤ "
-              f"{MEDIAN_TARGET} s with {planner} (median {median:.2f} s)")
+    tests = {load_scenario(p).name: load_scenario(p).episodes for p in scenarios}
+    worst = max(max(w) for by in walls.values() for w in by.values())
+    for planner, by_situation in walls.items():
+        every = [w for ws in by_situation.values() for w in ws]
+        print(f"\n{planner}: median episode {statistics.median(every):.2f} s over the sample "
+              f"(each situation alike), slowest {max(every):.2f} s")
+        median = table_i_median(by_situation, tests)
+        if median is None:
+            continue
+        # the target is Table I's: its 200 episodes, situation 1 three times as many as each other
+        print(f"{'PASS' if median <= MEDIAN_TARGET else 'FAIL'}: median episode of Table I ≤ "
+              f"{MEDIAN_TARGET} s with {planner} (median {median:.2f} s, each situation weighted "
+              f"by its number of tests)")
     print(f"{'PASS' if worst <= WALL_TARGET else 'FAIL'}: one episode ≤ {WALL_TARGET:.0f} s wall "
           f"(slowest {worst:.2f} s)")
     return 0 if worst <= WALL_TARGET else 1

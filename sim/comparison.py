@@ -63,8 +63,8 @@ def comparison_markdown(by_planner: Mapping[str, Sequence[Row]]) -> str:
         out += (f"\nOver situations {', '.join(s for s in situations if s not in UNPOOLED)}: "
                 f"{planner} {_f(views, 2)} viewpoints and {_f(travel, 2)} m of camera travel per "
                 f"episode against {base_name}'s {_f(base_views, 2)} and {_f(base_travel, 2)} m: "
-                f"{_f(_change(views, base_views), 0)} % viewpoints, "
-                f"{_f(_change(travel, base_travel), 0)} % travel.\n")
+                f"{_f(_change(views, base_views), 1)} % viewpoints, "
+                f"{_f(_change(travel, base_travel), 1)} % travel.\n")
     return out
 
 

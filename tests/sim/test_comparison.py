@@ -35,8 +35,9 @@ def test_pooling_weights_situations_by_their_episodes_and_leaves_out_the_scan_on
 def test_the_table_has_a_line_per_situation_and_planner_and_the_change() -> None:
     text = comparison_markdown({"paper": PAPER, "infogain": INFOGAIN})
     assert "| 2.3 | infogain | 10 | 100 | 100 | 9 / 1 / 0 | 5.0 ± 0.5 | 1.00 |" in text
-    # (4*20 + 5*10)/30 = 4.33 against (6*20 + 8*10)/30 = 6.67: -35 %
-    assert "infogain 4.33 viewpoints" in text and "-35 % viewpoints" in text
+    # (4*20 + 5*10)/30 = 4.33 against (6*20 + 8*10)/30 = 6.67: -35.0 % (to a tenth: the
+    # issue's target is 25 %, and -24.6 % must not read as -25 %)
+    assert "infogain 4.33 viewpoints" in text and "-35.0 % viewpoints" in text
 
 
 def test_the_files_are_written(tmp_path: Path) -> None:
