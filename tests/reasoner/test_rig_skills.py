@@ -8,7 +8,7 @@ import dataclasses
 import pytest
 
 from reasoner.rig_skills import RigSkills
-from reasoner.skill_request import look_request, scan_request
+from reasoner.skill_request import SkillRequest, look_request, scan_request
 from reasoner.world_model import WorldModel
 from skills.scan import ScanSkill
 from skills.types import MoveResult, RGBDImage, SkillResult, TrussDetection, Vec3
@@ -98,14 +98,18 @@ def test_the_knowledge_driven_scan_covers_the_truss_windows_and_drops_fragments(
     assert rig.perception(region).min_tomatoes == 2
 
 
-def test_a_look_from_chosen_viewpoints_drops_fragments_as_the_knowledge_driven_scan_does() -> None:
+def _look_at_truss2(heights: tuple[float, float]) -> SkillRequest:
+    """A targeted look at the second truss of the shipped three-truss plant, stem at 0.95 m."""
     wm = WorldModel()
     plant = wm.load_plant("three_truss")
     wm.set_plant_pose(plant, [0.95, 0.0])
     skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
-    truss = wm.trusses(plant)[1].iri
+    return look_request(wm, plant, skill, wm.trusses(plant)[1].iri, heights)
+
+
+def test_a_look_from_chosen_viewpoints_drops_fragments_as_the_knowledge_driven_scan_does() -> None:
     rig = RigSkills(_OutOfReach())
-    every = look_request(wm, plant, skill, truss, (0.50, 0.70))
+    every = _look_at_truss2((0.50, 0.70))
     chosen = dataclasses.replace(every, views="side(-50)")
     # the information-gain planner's look: a cluster of 2 of a truss's 6 tomatoes is a fragment
     assert rig.perception(chosen).min_tomatoes == 3
@@ -116,15 +120,11 @@ def test_a_look_from_chosen_viewpoints_drops_fragments_as_the_knowledge_driven_s
 def test_a_look_knows_the_tomatoes_of_the_detections_matched_to_other_trusses() -> None:
     # a scan found clusters at 0.80 m and 0.60 m; the look's hypothesis matches the one at
     # 0.80 m to another truss (request.others): its tomatoes are known to the look, not the other's
-    wm = WorldModel()
-    plant = wm.load_plant("three_truss")
-    wm.set_plant_pose(plant, [0.95, 0.0])
-    skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
     rig = RigSkills(_OutOfReach())
     above = TrussDetection((0.87, 0.0, 0.80), 0.05, 2, ((0.87, 0.0, 0.77), (0.87, 0.0, 0.83)))
     below = TrussDetection((0.87, 0.0, 0.60), 0.05, 2, ((0.87, 0.0, 0.57), (0.87, 0.0, 0.63)))
     rig.results.append(SkillResult("A", (), (below, above), (), None))
-    request = look_request(wm, plant, skill, wm.trusses(plant)[1].iri, (0.50, 0.70))
+    request = _look_at_truss2((0.50, 0.70))
     assert rig.elsewhere(request) == ()
     aimed = dataclasses.replace(request, others=(above.position,))
     assert rig.elsewhere(aimed) == above.tomato_positions
@@ -136,21 +136,13 @@ def test_a_look_knows_the_tomatoes_of_the_detections_matched_to_other_trusses() 
 
 
 def test_a_tomato_is_known_as_another_truss_s_within_the_smallest_tomato_s_diameter() -> None:
-    wm = WorldModel()
-    plant = wm.load_plant("three_truss")
-    wm.set_plant_pose(plant, [0.95, 0.0])
-    look = look_request(wm, plant, {s.capability: s for s in wm.skills()}["TargetedLook"],
-                        wm.trusses(plant)[1].iri, (0.50, 0.70))
+    look = _look_at_truss2((0.50, 0.70))
     assert RigSkills(_OutOfReach()).perception(look).known_gate == pytest.approx(0.04)
 
 
 def test_a_look_offers_each_side_from_above_from_its_higher_reach_alternatives() -> None:
-    wm = WorldModel()
-    plant = wm.load_plant("three_truss")
-    wm.set_plant_pose(plant, [0.95, 0.0])
-    skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
     rig = RigSkills(_OutOfReach())
-    request = look_request(wm, plant, skill, wm.trusses(plant)[1].iri, (0.55, 0.65))
+    request = _look_at_truss2((0.55, 0.65))
     options = {o.name: o for o in rig.look_options(request)}
     assert sorted(options) == ["above(-50)", "above(50)", "arc", "side(-50)", "side(50)"]
     higher = tuple(e for e in rig.look_config(request).elevations if e > 0)
@@ -171,11 +163,7 @@ def test_a_look_offers_each_side_from_above_from_its_higher_reach_alternatives()
 def test_only_a_look_from_chosen_viewpoints_claims_empty_strictly() -> None:
     # the information-gain planner's look leaves out fragments: where it tracked tomatoes it
     # claims nothing empty; the paper planner's look, as Algorithm 1, counts no truss as empty
-    wm = WorldModel()
-    plant = wm.load_plant("three_truss")
-    wm.set_plant_pose(plant, [0.95, 0.0])
-    skill = {s.capability: s for s in wm.skills()}["TargetedLook"]
     rig = RigSkills(_OutOfReach())
-    every = look_request(wm, plant, skill, wm.trusses(plant)[1].iri, (0.50, 0.70))
+    every = _look_at_truss2((0.50, 0.70))
     assert not rig.look_config(every).strict_empty
     assert rig.look_config(dataclasses.replace(every, views="side(-50)")).strict_empty
